@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+
+# spacs: a software-in-the-loop platform replicating SP-ACS (see README.md and
+# doc/). Layers and their allowed dependencies are fixed by DESIGN.md:
+#   offsets  <-  bridge  <-  plant_emulator, controller  <-  tools, tests
+project(spacs VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "FSUIPC-compatible software-in-the-loop flight-control platform")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # Optimised with debug info: the loop's timing figures must come from an
+  # optimised build, and stack traces from a crash must still be readable.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Binaries land in build/bin so that tools/spacs and the tests find them in one place.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SpacsWarnings)
+include(GNUInstallDirs)
+
+option(SPACS_WERROR "Treat warnings in spacs's own targets as errors (CI turns this on)" OFF)
+option(SPACS_BUILD_TESTS "Build the test suites" ON)
+option(SPACS_BUILD_BENCHMARKS "Build the benchmark suite" ON)
+
+# --- third-party packages (Debian's, found through find_package) -------------
+find_package(Threads REQUIRED)
+if(WIN32)
+  # The Windows cross-build (preset mingw) needs only the header-only parts.
+  find_package(Boost 1.74 REQUIRED)
+else()
+  find_package(Boost 1.74 REQUIRED)
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(fmt REQUIRED)
+  find_package(spdlog REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3.10 REQUIRED)
+endif()
+
+# Data (aircraft, scenarios) is found at run time through SPACS_DATA_DIR, then
+# ../share/spacs beside the binary, then this source tree (INTERFACES.md).
+set(SPACS_SOURCE_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(offsets)
+add_subdirectory(bridge)
+if(NOT WIN32)
+  foreach(layer plant_emulator controller tools)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+      add_subdirectory(${layer})
+    endif()
+  endforeach()
+endif()
+
+if(SPACS_BUILD_TESTS AND NOT WIN32)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(SpacsInstall)

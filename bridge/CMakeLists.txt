@@ -1,0 +1,42 @@
+# bridge/: the FSUIPC request-batch format, the offset space and host, the
+# transports, the C and C++ client APIs and the daemon. Depends on offsets/.
+add_library(spacs_bridge
+  src/status.cpp
+  src/batch.cpp
+  src/offset_space.cpp
+  src/host.cpp
+  src/handoff.cpp
+  src/local_transport.cpp
+  src/connection.cpp
+  src/client.cpp)
+if(NOT WIN32)
+  target_sources(spacs_bridge PRIVATE src/shm_segment.cpp src/shm_transport.cpp)
+endif()
+add_library(spacs::bridge ALIAS spacs_bridge)
+set_target_properties(spacs_bridge PROPERTIES EXPORT_NAME bridge OUTPUT_NAME spacs_bridge)
+target_include_directories(spacs_bridge PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(spacs_bridge PUBLIC spacs::offsets Threads::Threads PRIVATE Boost::headers)
+spacs_target_warnings(spacs_bridge)
+
+# The C API: FSUIPC_User.h with the SDK's names, reachable as #include "FSUIPC_User.h".
+add_library(spacs_fsuipc src/fsuipc_user.cpp)
+add_library(spacs::fsuipc ALIAS spacs_fsuipc)
+set_target_properties(spacs_fsuipc PROPERTIES EXPORT_NAME fsuipc OUTPUT_NAME spacs_fsuipc)
+target_include_directories(spacs_fsuipc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include/c>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(spacs_fsuipc PRIVATE spacs::bridge)
+spacs_target_warnings(spacs_fsuipc)
+
+if(NOT WIN32)
+  add_executable(spacs-bridge daemon/main.cpp daemon/bridge_daemon.cpp)
+  target_link_libraries(spacs-bridge PRIVATE spacs::bridge spdlog::spdlog CLI11::CLI11 Boost::headers)
+  spacs_target_warnings(spacs-bridge)
+  install(TARGETS spacs-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+install(DIRECTORY include/spacs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/c/FSUIPC_User.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS spacs_bridge spacs_fsuipc EXPORT spacsTargets)

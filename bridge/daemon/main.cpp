@@ -1,0 +1,106 @@
+// spacs-bridge [--instance NAME]: the FSUIPC host daemon (see bridge_daemon.hpp).
+// Exit codes (INTERFACES.md): 0 after an orderly stop (SIGINT/SIGTERM), 2 for
+// bad usage or when it cannot serve (a live instance, another user's segment).
+#include <csignal>
+#include <cstdio>
+#include <exception>
+
+// Boost 1.74's Asio needs <utility> first under C++20 with g++ 12.
+#include <utility>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "bridge_daemon.hpp"
+
+namespace {
+
+using spacs::bridge::BridgeDaemon;
+using spacs::bridge::DaemonStatistics;
+
+void log_statistics(const DaemonStatistics& s, const char* when) {
+  spdlog::info("statistics ({}): clients {} attached, {} seen; batches {}; bytes {}; rejected {}; "
+               "serviced {}; dead lock holders recovered {}",
+               when, s.clients_attached, s.clients_seen, s.batches, s.bytes, s.rejected, s.serviced,
+               s.lock_recoveries);
+}
+
+class Server {
+ public:
+  explicit Server(BridgeDaemon& daemon)
+      : daemon_(daemon), signals_(io_, SIGINT, SIGTERM, SIGUSR1), heartbeat_(io_) {}
+
+  void run() {
+    do_wait_signal();
+    do_heartbeat();
+    io_.run();
+  }
+
+ private:
+  void do_wait_signal() {
+    signals_.async_wait([this](const boost::system::error_code& ec, int signal) { on_signal(ec, signal); });
+  }
+  void on_signal(const boost::system::error_code& ec, int signal) {
+    if (ec) return;
+    if (signal == SIGUSR1) {
+      log_statistics(daemon_.statistics(), "SIGUSR1");
+      do_wait_signal();
+      return;
+    }
+    spdlog::info("{} received: stopping", signal == SIGINT ? "SIGINT" : "SIGTERM");
+    heartbeat_.cancel();
+    io_.stop();
+  }
+  void do_heartbeat() {
+    daemon_.tick();
+    heartbeat_.expires_after(std::chrono::nanoseconds(spacs::bridge::shm::kHeartbeatPeriodNs));
+    heartbeat_.async_wait([this](const boost::system::error_code& ec) { on_heartbeat(ec); });
+  }
+  void on_heartbeat(const boost::system::error_code& ec) {
+    if (!ec) do_heartbeat();
+  }
+
+  BridgeDaemon& daemon_;
+  boost::asio::io_context io_;
+  boost::asio::signal_set signals_;
+  boost::asio::steady_timer heartbeat_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("spacs-bridge"));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+
+  CLI::App app{"spacs-bridge: the FSUIPC-compatible host. It owns the 64 KiB offset space in\n"
+               "/dev/shm/spacs-NAME that spacs-plant, spacs-controller and any FSUIPC client\n"
+               "(FSUIPC_User.h, shm://NAME) share."};
+  spacs::bridge::DaemonOptions options;
+  app.add_option("--instance", options.instance, "instance name (clients use shm://NAME)")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    BridgeDaemon daemon(options);
+    if (!daemon.creation_note().empty()) spdlog::warn("{}", daemon.creation_note());
+    spdlog::info("serving instance '{}' at /dev/shm/spacs-{} (pid {})", options.instance,
+                 options.instance, ::getpid());
+    Server server(daemon);
+    server.run();
+    daemon.stop();
+    log_statistics(daemon.statistics(), "exit");
+    spdlog::info("segment removed; bye");
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}

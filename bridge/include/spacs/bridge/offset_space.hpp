@@ -1,0 +1,43 @@
+// The 64 KiB FSUIPC offset space (offsets 0x0000-0xFFFF), as a plain,
+// pointer-free block that can live in shared memory or in a process.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "spacs/bridge/batch.hpp"
+
+namespace spacs::bridge {
+
+struct alignas(64) OffsetSpace {
+  std::array<std::byte, kOffsetSpaceBytes> bytes;
+
+  std::byte* at(std::uint32_t offset) { return bytes.data() + offset; }
+  const std::byte* at(std::uint32_t offset) const { return bytes.data() + offset; }
+
+  // The 32-bit word at a 4-aligned offset, accessed atomically. Used for the
+  // lockstep doorbells and host counters, which other processes read without the lock.
+  std::atomic_ref<std::uint32_t> word(std::uint32_t offset) {
+    return std::atomic_ref<std::uint32_t>(*reinterpret_cast<std::uint32_t*>(at(offset)));
+  }
+};
+static_assert(std::is_trivially_copyable_v<OffsetSpace>);
+static_assert(sizeof(OffsetSpace) == kOffsetSpaceBytes);
+
+// A new offset space: all zeros except the version block that the SDK's Open
+// checks (0x3304 >= 0x19980005, 0x3308 = 7, 0x330A = 0xFADE), the status word,
+// and the spacs extension block's version byte (INTERFACES.md).
+void initialize_offset_space(OffsetSpace& space);
+
+// Host bookkeeping visible to clients: 0x330E counts the IPC applications seen
+// connecting (saturating at 255, as FSUIPC does).
+void note_application_connected(OffsetSpace& space);
+
+// One host heartbeat tick: advances 0x66E8 (spacs host heartbeat) and 0x337E
+// (FSUIPC's activity counter).
+void tick_host_heartbeat(OffsetSpace& space);
+
+}  // namespace spacs::bridge

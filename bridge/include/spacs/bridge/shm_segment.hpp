@@ -1,0 +1,174 @@
+// The shared-memory segment of a spacs-bridge instance: a versioned,
+// pointer-free layout in POSIX shared memory (/dev/shm/spacs-NAME, mode 0600),
+// created and owned by the daemon and attached by every shm:// client.
+//
+//   SegmentHeader   magic, layout version, sizes, catalog identity, state,
+//                   daemon pid and generation, heartbeat, the robust lock,
+//                   doorbell sleeper counts, counters
+//   ClientSlot[64]  one per attached connection: pid, role, counters, and the
+//                   serviced-mode request state
+//   WriteJournal    undo log of the batch being applied (robust atomicity)
+//   OffsetSpace     the 64 KiB FSUIPC offset space
+//   ServiceBuffer[] serviced mode: each client's request/reply buffer
+//
+// Every field is a plain integer accessed through std::atomic_ref where other
+// processes read it concurrently; the only OS object is a process-shared,
+// robust pthread mutex, so a client that dies holding it wedges nobody: the
+// next locker rolls back the dead holder's half batch from the journal.
+#pragma once
+
+#include <pthread.h>
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+#include "spacs/bridge/batch.hpp"
+#include "spacs/bridge/host.hpp"
+#include "spacs/bridge/offset_space.hpp"
+#include "spacs/bridge/status.hpp"
+
+namespace spacs::bridge::shm {
+
+inline constexpr std::uint64_t kSegmentMagic = 0x4D48535343415053ull;  // "SPACSSHM"
+inline constexpr std::uint32_t kLayoutVersion = 1;
+inline constexpr std::size_t kMaxClients = 64;
+// INTERFACES.md: the heartbeat ticks at least every 100 ms; a segment whose
+// heartbeat is older than 1 s is stale.
+inline constexpr std::int64_t kHeartbeatPeriodNs = 50'000'000;
+inline constexpr std::int64_t kStaleAfterNs = 1'000'000'000;
+// How long a client waits for the lock before FSUIPC_ERR_TIMEOUT (a live
+// holder stopped by a debugger, say); a dead holder is recovered at once.
+inline constexpr std::int64_t kLockTimeoutNs = 1'000'000'000;
+
+enum class SegmentState : std::uint32_t { kInitializing = 0, kLive = 1, kStopping = 2, kStopped = 3 };
+
+enum SegmentFlags : std::uint32_t {
+  // The offset space is elsewhere (spacs-bridge --upstream): every batch must
+  // travel to the daemon, whatever the client's URI says.
+  kRemoteSpace = 1u << 0,
+};
+
+enum class RequestState : std::uint32_t { kIdle = 0, kSubmitted = 1, kAnswered = 2 };
+
+struct alignas(64) ClientSlot {
+  std::uint32_t pid;  // owning process; 0 = free (claimed with a CAS)
+  std::uint32_t role;
+  std::int64_t attach_ns;
+  std::uint64_t batches;  // written only by the owner, read by the daemon
+  std::uint64_t bytes;
+  std::uint64_t rejected;
+  std::array<char, 32> name;
+  // serviced mode
+  std::uint32_t request_state;  // RequestState; a futex word
+  std::uint32_t request_bytes;
+  std::uint32_t reply_status;   // bridge::Status of the daemon's handling
+  std::uint32_t request_waiters;
+};
+
+struct alignas(64) SegmentHeader {
+  std::uint64_t magic;
+  std::uint32_t layout_version;
+  std::uint32_t header_bytes;
+  std::uint64_t segment_bytes;
+  std::uint64_t catalog_identity;
+  std::uint32_t state;  // SegmentState
+  std::uint32_t flags;  // SegmentFlags
+  std::uint32_t daemon_pid;
+  std::uint32_t owner_uid;
+  std::uint64_t generation;  // random per daemon start: a client tells a restarted daemon apart
+  std::int64_t heartbeat_ns;  // CLOCK_MONOTONIC of the last tick
+  alignas(64) pthread_mutex_t space_lock;
+  alignas(64) std::array<std::uint32_t, kDoorbellAddresses.size()> doorbell_waiters;
+  std::uint32_t service_doorbell;  // bumped by a client that submitted a request
+  std::uint32_t service_waiters;
+  std::uint64_t lock_recoveries;  // dead lock holders recovered
+  std::uint64_t clients_seen;
+  // counters of clients that have gone (the daemon folds their slots in)
+  std::uint64_t departed_batches;
+  std::uint64_t departed_bytes;
+  std::uint64_t departed_rejected;
+};
+
+struct alignas(64) ServiceBuffer {
+  std::array<std::byte, kMappingBytes> bytes;
+};
+
+struct Segment {
+  SegmentHeader header;
+  std::array<ClientSlot, kMaxClients> clients;
+  WriteJournal journal;
+  OffsetSpace space;
+  std::array<ServiceBuffer, kMaxClients> service;
+};
+static_assert(std::is_trivially_copyable_v<Segment>, "the segment must be pointer-free");
+static_assert(std::atomic_ref<std::uint32_t>::is_always_lock_free);
+static_assert(std::atomic_ref<std::uint64_t>::is_always_lock_free);
+static_assert(offsetof(Segment, space) % 64 == 0);
+
+// "spacs-" + instance: the POSIX shared-memory object name.
+std::string segment_name(std::string_view instance);
+// Instance names are 1-32 characters of [A-Za-z0-9_-], so that they can never
+// escape /dev/shm or collide with another program's objects.
+bool valid_instance_name(std::string_view instance, std::string* why);
+
+// A mapping of an instance's segment (the daemon's or a client's).
+class MappedSegment {
+ public:
+  virtual ~MappedSegment() = default;
+  virtual Segment& segment() = 0;
+  const std::string& instance() const { return instance_; }
+
+ protected:
+  explicit MappedSegment(std::string instance) : instance_(std::move(instance)) {}
+
+ private:
+  std::string instance_;
+};
+
+struct CreateResult {
+  std::unique_ptr<MappedSegment> mapping;
+  std::string error;  // non-empty when creation was refused
+  std::string note;   // e.g. "reclaimed a stale segment left by pid 1234"
+};
+
+// The daemon's side: creates the segment, reclaiming one whose daemon is dead
+// or whose heartbeat is stale, and refusing to start over a live instance or
+// over an object another user owns.
+CreateResult create_segment(std::string_view instance, std::uint32_t flags);
+// Marks the segment stopped (clients fail at once with FSUIPC_ERR_SENDMSG) and unlinks it.
+void retire_segment(MappedSegment& mapping);
+
+struct AttachResult {
+  std::unique_ptr<MappedSegment> mapping;
+  Status status = Status::kOk;
+  std::string message;
+};
+
+// The client's side: attaches to a live segment, waiting up to `wait` for one
+// to appear. Refuses an object that another user owns or others can access,
+// a foreign layout version or catalog (kVersion), and a stale one (kNoFs).
+AttachResult attach_segment(std::string_view instance, std::chrono::milliseconds wait);
+
+// Why the segment cannot be used now: kOk when live, kSendMsg when its daemon
+// stopped, kTimeout when its heartbeat is stale.
+Status liveness(const Segment& segment, std::int64_t now_ns);
+
+// The robust space lock. kOk when locked (a dead holder's half batch rolled
+// back and counted first, if there was one), kTimeout when a live holder keeps
+// it past kLockTimeoutNs.
+Status lock_space(Segment& segment) noexcept;
+void unlock_space(Segment& segment) noexcept;
+
+// Wakes the sleepers of every doorbell in `rung` (HostOutcome::doorbells_rung).
+void ring_doorbells(Segment& segment, std::uint8_t rung) noexcept;
+
+// Applies `batch` for `role` under the robust lock and rings the doorbells it
+// wrote: the one way a batch meets a segment's offset space.
+Status apply_locked(Segment& segment, std::span<std::byte> batch, ClientRole role) noexcept;
+
+}  // namespace spacs::bridge::shm

@@ -1,0 +1,48 @@
+#include "spacs/bridge/connection.hpp"
+
+#include <cstdlib>
+
+#include "spacs/bridge/local_transport.hpp"
+#include "spacs/bridge/shm_transport.hpp"
+
+namespace spacs::bridge {
+
+std::string default_uri() {
+  const char* env = std::getenv("SPACS_FSUIPC");
+  return env != nullptr && *env != '\0' ? std::string(env) : std::string("shm://default");
+}
+
+OpenResult open_connection(std::string_view uri, const ConnectOptions& options) {
+  OpenResult result;
+  if (uri.starts_with("shm://")) {
+    std::string_view rest = uri.substr(6);
+    bool serviced = false;
+    if (const auto q = rest.find('?'); q != std::string_view::npos) {
+      const std::string_view query = rest.substr(q + 1);
+      rest = rest.substr(0, q);
+      if (query != "serviced") {
+        result.status = Status::kNoFs;
+        result.message = "unknown option '" + std::string(query) + "' in URI '" + std::string(uri) +
+                         "' (the only one is ?serviced)";
+        return result;
+      }
+      serviced = true;
+    }
+    return open_shm(rest.empty() ? "default" : rest, serviced, options);
+  }
+  if (uri == "local" || uri.starts_with("local://")) {
+    const std::string name = uri == "local" ? "default" : std::string(uri.substr(8));
+    result.connection = connect_local(LocalHost::named(name), options, std::string(uri));
+    return result;
+  }
+  result.status = Status::kNoFs;
+  if (uri.starts_with("tcp://") || uri.starts_with("replay:") || uri == "win32") {
+    result.message = "transport '" + std::string(uri) + "' is not built into this spacs yet";
+  } else {
+    result.message = "unknown FSUIPC URI '" + std::string(uri) +
+                     "' (use shm://NAME, shm://NAME?serviced, local, replay:FILE, tcp://HOST:PORT or win32)";
+  }
+  return result;
+}
+
+}  // namespace spacs::bridge

@@ -1,0 +1,315 @@
+#include "spacs/bridge/shm_segment.hpp"
+
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <random>
+#include <thread>
+
+// Boost 1.74's headers use std::move/std::forward without including <utility>
+// under C++20 with g++ 12.
+#include <utility>
+#include <boost/interprocess/mapped_region.hpp>
+#include <boost/interprocess/shared_memory_object.hpp>
+
+#include "spacs/bridge/handoff.hpp"
+#include "spacs/offsets/catalog.hpp"
+
+namespace spacs::bridge::shm {
+namespace {
+
+namespace bip = boost::interprocess;
+
+template <typename T>
+std::atomic_ref<T> atomic(T& field) {
+  return std::atomic_ref<T>(field);
+}
+
+class BoostMappedSegment final : public MappedSegment {
+ public:
+  BoostMappedSegment(std::string instance, bip::shared_memory_object shm, bip::mapped_region region)
+      : MappedSegment(std::move(instance)), shm_(std::move(shm)), region_(std::move(region)) {}
+  Segment& segment() override { return *static_cast<Segment*>(region_.get_address()); }
+
+ private:
+  bip::shared_memory_object shm_;
+  bip::mapped_region region_;
+};
+
+bool process_alive(std::uint32_t pid) {
+  if (pid == 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+std::string describe_owner_problem(const struct stat& st) {
+  if (st.st_uid != ::geteuid()) {
+    return "is owned by uid " + std::to_string(st.st_uid) + ", not by this user (uid " +
+           std::to_string(::geteuid()) + "); refusing to use another user's segment";
+  }
+  if ((st.st_mode & 077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%03o", st.st_mode & 0777);
+    return std::string("is accessible to other users (mode ") + mode +
+           "); spacs segments are owner-only";
+  }
+  return {};
+}
+
+// Opens an existing object without creating it. Empty optional when absent.
+bool open_existing(const std::string& name, bip::shared_memory_object& out, std::string& error) {
+  try {
+    out = bip::shared_memory_object(bip::open_only, name.c_str(), bip::read_write);
+    return true;
+  } catch (const bip::interprocess_exception& e) {
+    if (e.get_error_code() != bip::not_found_error) error = e.what();
+    return false;
+  }
+}
+
+void init_robust_mutex(pthread_mutex_t& mutex) {
+  pthread_mutexattr_t attr;
+  pthread_mutexattr_init(&attr);
+  pthread_mutexattr_setpshared(&attr, PTHREAD_PROCESS_SHARED);
+  pthread_mutexattr_setrobust(&attr, PTHREAD_MUTEX_ROBUST);
+  pthread_mutex_init(&mutex, &attr);
+  pthread_mutexattr_destroy(&attr);
+}
+
+}  // namespace
+
+std::string segment_name(std::string_view instance) { return "spacs-" + std::string(instance); }
+
+bool valid_instance_name(std::string_view instance, std::string* why) {
+  auto fail = [&](std::string text) {
+    if (why != nullptr) *why = std::move(text);
+    return false;
+  };
+  if (instance.empty() || instance.size() > 32) {
+    return fail("instance name must be 1 to 32 characters long");
+  }
+  for (char c : instance) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) {
+      return fail("instance name '" + std::string(instance) +
+                  "' may contain only letters, digits, '_' and '-'");
+    }
+  }
+  return true;
+}
+
+Status liveness(const Segment& segment, std::int64_t now_ns) {
+  auto& header = const_cast<SegmentHeader&>(segment.header);
+  const auto state = static_cast<SegmentState>(atomic(header.state).load(std::memory_order_acquire));
+  if (state != SegmentState::kLive) return Status::kSendMsg;
+  if (now_ns - atomic(header.heartbeat_ns).load(std::memory_order_acquire) > kStaleAfterNs) {
+    return Status::kTimeout;
+  }
+  return Status::kOk;
+}
+
+CreateResult create_segment(std::string_view instance, std::uint32_t flags) {
+  CreateResult result;
+  std::string why;
+  if (!valid_instance_name(instance, &why)) {
+    result.error = why;
+    return result;
+  }
+  const std::string name = segment_name(instance);
+
+  bip::shared_memory_object existing;
+  std::string open_error;
+  if (open_existing(name, existing, open_error)) {
+    struct stat st {};
+    if (::fstat(existing.get_mapping_handle().handle, &st) != 0) {
+      result.error = "cannot stat /dev/shm/" + name + ": " + std::strerror(errno);
+      return result;
+    }
+    if (st.st_uid != ::geteuid()) {
+      result.error = "/dev/shm/" + name + " " + describe_owner_problem(st);
+      return result;
+    }
+    std::uint32_t old_pid = 0;
+    if (static_cast<std::size_t>(st.st_size) >= sizeof(SegmentHeader)) {
+      bip::mapped_region peek(existing, bip::read_only, 0, sizeof(SegmentHeader));
+      const auto& header = *static_cast<const SegmentHeader*>(peek.get_address());
+      old_pid = header.daemon_pid;
+      const bool ours = header.magic == kSegmentMagic && header.layout_version == kLayoutVersion;
+      if (ours && header.state == static_cast<std::uint32_t>(SegmentState::kLive) &&
+          monotonic_ns() - header.heartbeat_ns <= kStaleAfterNs && process_alive(header.daemon_pid)) {
+        result.error = "instance '" + std::string(instance) + "' is already served by spacs-bridge pid " +
+                       std::to_string(header.daemon_pid) + " (stop it, or choose another --instance)";
+        return result;
+      }
+    }
+    bip::shared_memory_object::remove(name.c_str());
+    result.note = "reclaimed the stale segment /dev/shm/" + name +
+                  (old_pid != 0 ? " left by pid " + std::to_string(old_pid) : std::string());
+  } else if (!open_error.empty()) {
+    result.error = "cannot inspect /dev/shm/" + name + ": " + open_error;
+    return result;
+  }
+
+  try {
+    bip::permissions owner_only;
+    owner_only.set_permissions(0600);
+    bip::shared_memory_object shm(bip::create_only, name.c_str(), bip::read_write, owner_only);
+    // umask cannot widen 0600, but make the mode explicit whatever the umask.
+    ::fchmod(shm.get_mapping_handle().handle, 0600);
+    shm.truncate(static_cast<bip::offset_t>(sizeof(Segment)));
+    bip::mapped_region region(shm, bip::read_write);
+    auto* segment = static_cast<Segment*>(region.get_address());
+    // ftruncate gives zero pages; set the fields, then publish kLive last.
+    SegmentHeader& h = segment->header;
+    h.magic = kSegmentMagic;
+    h.layout_version = kLayoutVersion;
+    h.header_bytes = sizeof(SegmentHeader);
+    h.segment_bytes = sizeof(Segment);
+    h.catalog_identity = offsets::catalog_identity();
+    h.flags = flags;
+    h.daemon_pid = static_cast<std::uint32_t>(::getpid());
+    h.owner_uid = static_cast<std::uint32_t>(::geteuid());
+    h.generation = std::random_device{}() | (std::uint64_t{std::random_device{}()} << 32);
+    h.heartbeat_ns = monotonic_ns();
+    init_robust_mutex(h.space_lock);
+    initialize_offset_space(segment->space);
+    atomic(h.state).store(static_cast<std::uint32_t>(SegmentState::kLive), std::memory_order_release);
+    result.mapping = std::make_unique<BoostMappedSegment>(std::string(instance), std::move(shm),
+                                                          std::move(region));
+  } catch (const bip::interprocess_exception& e) {
+    result.error = "cannot create /dev/shm/" + name + ": " + e.what();
+  }
+  return result;
+}
+
+void retire_segment(MappedSegment& mapping) {
+  Segment& segment = mapping.segment();
+  atomic(segment.header.state).store(static_cast<std::uint32_t>(SegmentState::kStopped),
+                                     std::memory_order_release);
+  // Wake everybody blocked on a doorbell or a service request so that they
+  // notice the stop now instead of at their timeout.
+  ring_doorbells(segment, 0xFF);
+  for (ClientSlot& slot : segment.clients) {
+    wake_waiters({&slot.request_state, &slot.request_waiters, true});
+  }
+  bip::shared_memory_object::remove(segment_name(mapping.instance()).c_str());
+}
+
+AttachResult attach_segment(std::string_view instance, std::chrono::milliseconds wait) {
+  AttachResult result;
+  std::string why;
+  if (!valid_instance_name(instance, &why)) {
+    result.status = Status::kNoFs;
+    result.message = why;
+    return result;
+  }
+  const std::string name = segment_name(instance);
+  const std::int64_t deadline = monotonic_ns() + std::chrono::nanoseconds(wait).count();
+  for (;;) {
+    bip::shared_memory_object shm;
+    std::string open_error;
+    Status status = Status::kNoFs;
+    std::string message;
+    if (open_existing(name, shm, open_error)) {
+      struct stat st {};
+      ::fstat(shm.get_mapping_handle().handle, &st);
+      if (std::string problem = describe_owner_problem(st); !problem.empty()) {
+        result.status = Status::kNoFs;
+        result.message = "/dev/shm/" + name + " " + problem;
+        return result;
+      }
+      if (static_cast<std::size_t>(st.st_size) < sizeof(SegmentHeader)) {
+        message = "/dev/shm/" + name + " is too small to be a spacs segment";
+      } else {
+        try {
+          bip::mapped_region region(shm, bip::read_write);
+          auto& segment = *static_cast<Segment*>(region.get_address());
+          const SegmentHeader& h = segment.header;
+          if (h.magic != kSegmentMagic) {
+            result.status = Status::kVersion;
+            result.message = "/dev/shm/" + name + " is not a spacs segment";
+            return result;
+          }
+          if (h.layout_version != kLayoutVersion || region.get_size() < sizeof(Segment)) {
+            result.status = Status::kVersion;
+            result.message = "/dev/shm/" + name + " has segment layout version " +
+                             std::to_string(h.layout_version) + "; this client knows version " +
+                             std::to_string(kLayoutVersion) + " (rebuild it or the daemon)";
+            return result;
+          }
+          if (h.catalog_identity != offsets::catalog_identity()) {
+            result.status = Status::kVersion;
+            result.message = "/dev/shm/" + name + " was created with a different offset catalog";
+            return result;
+          }
+          status = liveness(segment, monotonic_ns());
+          if (status == Status::kOk) {
+            result.mapping = std::make_unique<BoostMappedSegment>(std::string(instance),
+                                                                  std::move(shm), std::move(region));
+            return result;
+          }
+          message = status == Status::kTimeout
+                        ? "the spacs-bridge of instance '" + std::string(instance) +
+                              "' is stale (no heartbeat for over 1 s; is pid " +
+                              std::to_string(h.daemon_pid) + " still running?)"
+                        : "the spacs-bridge of instance '" + std::string(instance) + "' has stopped";
+        } catch (const bip::interprocess_exception& e) {
+          message = "cannot map /dev/shm/" + name + ": " + e.what();
+        }
+      }
+    } else {
+      message = open_error.empty()
+                    ? "no spacs-bridge is serving instance '" + std::string(instance) +
+                          "' (start it with: spacs-bridge --instance " + std::string(instance) + ")"
+                    : "cannot open /dev/shm/" + name + ": " + open_error;
+    }
+    if (monotonic_ns() >= deadline) {
+      result.status = Status::kNoFs;
+      result.message = message;
+      return result;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+Status lock_space(Segment& segment) noexcept {
+  timespec deadline{};
+  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  deadline.tv_sec += kLockTimeoutNs / 1'000'000'000;
+  const int rc = pthread_mutex_clocklock(&segment.header.space_lock, CLOCK_MONOTONIC, &deadline);
+  if (rc == 0) return Status::kOk;
+  if (rc == EOWNERDEAD) {
+    // The previous holder died inside a batch: undo its partial writes so that
+    // no client ever observes a torn batch, then mark the lock usable again.
+    roll_back(segment.journal, segment.space);
+    pthread_mutex_consistent(&segment.header.space_lock);
+    atomic(segment.header.lock_recoveries).fetch_add(1, std::memory_order_relaxed);
+    return Status::kOk;
+  }
+  return rc == ETIMEDOUT ? Status::kTimeout : Status::kSendMsg;
+}
+
+void unlock_space(Segment& segment) noexcept { pthread_mutex_unlock(&segment.header.space_lock); }
+
+void ring_doorbells(Segment& segment, std::uint8_t rung) noexcept {
+  for (std::size_t i = 0; i < kDoorbellAddresses.size(); ++i) {
+    if ((rung & (1u << i)) == 0) continue;
+    wake_waiters({reinterpret_cast<std::uint32_t*>(segment.space.at(kDoorbellAddresses[i])),
+                  &segment.header.doorbell_waiters[i], true});
+  }
+}
+
+Status apply_locked(Segment& segment, std::span<std::byte> batch, ClientRole role) noexcept {
+  if (Status s = lock_space(segment); s != Status::kOk) return s;
+  const HostOutcome outcome = apply_batch(batch, segment.space, role, &segment.journal);
+  unlock_space(segment);
+  ring_doorbells(segment, outcome.doorbells_rung);
+  return outcome.accepted() ? Status::kOk : Status::kData;
+}
+
+}  // namespace spacs::bridge::shm

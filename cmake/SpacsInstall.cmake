@@ -1,0 +1,26 @@
+# cmake --install: programs in bin/, headers in include/ (FSUIPC_User.h at its
+# top level), libraries and the CMake package in lib/, data in share/spacs/, so
+# that a user's project can find_package(spacs) and link spacs::fsuipc,
+# spacs::bridge, spacs::offsets, spacs::plant or spacs::controller.
+include(CMakePackageConfigHelpers)
+
+set(SPACS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/spacs)
+install(EXPORT spacsTargets NAMESPACE spacs:: DESTINATION ${SPACS_INSTALL_CMAKEDIR})
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/spacsConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/spacsConfig.cmake INSTALL_DESTINATION ${SPACS_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/spacsConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/spacsConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/spacsConfigVersion.cmake
+        DESTINATION ${SPACS_INSTALL_CMAKEDIR})
+
+# Aircraft and scenario data, found at run time through ../share/spacs. The
+# installed tree mirrors the source tree (share/spacs/plant_emulator/aircraft,
+# share/spacs/controller/scenarios), so one lookup serves both.
+foreach(data_dir plant_emulator/aircraft controller/scenarios)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${data_dir})
+    get_filename_component(data_parent ${data_dir} DIRECTORY)
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/${data_dir}
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/spacs/${data_parent})
+  endif()
+endforeach()
