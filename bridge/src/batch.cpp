@@ -75,7 +75,8 @@ BatchCheck check_batch(std::span<const std::byte> buffer) {
       check.error = BatchError::kRecordPastEnd;
       return check;
     }
-    if (std::uint64_t{offset} + size > kOffsetSpaceBytes) {
+    // The offset itself must name a byte of the space, even for a zero-length record.
+    if (offset >= kOffsetSpaceBytes || std::uint64_t{offset} + size > kOffsetSpaceBytes) {
       check.error = BatchError::kOffsetOutOfRange;
       return check;
     }

@@ -136,8 +136,8 @@ CreateResult create_segment(std::string_view instance, std::uint32_t flags) {
     }
     std::uint32_t old_pid = 0;
     if (static_cast<std::size_t>(st.st_size) >= sizeof(SegmentHeader)) {
-      bip::mapped_region peek(existing, bip::read_only, 0, sizeof(SegmentHeader));
-      const auto& header = *static_cast<const SegmentHeader*>(peek.get_address());
+      bip::mapped_region peek(existing, bip::read_write, 0, sizeof(SegmentHeader));
+      auto& header = *static_cast<SegmentHeader*>(peek.get_address());
       old_pid = header.daemon_pid;
       const bool ours = header.magic == kSegmentMagic && header.layout_version == kLayoutVersion;
       if (ours && header.state == static_cast<std::uint32_t>(SegmentState::kLive) &&
@@ -145,6 +145,13 @@ CreateResult create_segment(std::string_view instance, std::uint32_t flags) {
         result.error = "instance '" + std::string(instance) + "' is already served by spacs-bridge pid " +
                        std::to_string(header.daemon_pid) + " (stop it, or choose another --instance)";
         return result;
+      }
+      if (ours) {
+        // Clients of the dead daemon may still be attached, and its heartbeat
+        // can look fresh for up to a second: mark it stopped so that they fail
+        // over to this daemon at once instead of writing into the orphan.
+        atomic(header.state).store(static_cast<std::uint32_t>(SegmentState::kStopped),
+                                   std::memory_order_release);
       }
     }
     bip::shared_memory_object::remove(name.c_str());

@@ -1,0 +1,107 @@
+// Test support: runs the real spacs-bridge executable as a child process.
+#pragma once
+
+#include <signal.h>
+#include <fcntl.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "spacs/bridge/shm_segment.hpp"
+
+namespace spacs::testing {
+
+// A unique instance name per test, so that parallel ctest runs never meet.
+inline std::string unique_instance(const std::string& stem) {
+  return stem + "-" + std::to_string(::getpid()) + "-" +
+         std::to_string(std::chrono::steady_clock::now().time_since_epoch().count() % 1000000);
+}
+
+class DaemonProcess {
+ public:
+  explicit DaemonProcess(std::string instance, bool wait_ready = true)
+      : instance_(std::move(instance)), log_path_("/tmp/spacs-test-" + instance_ + ".log") {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+      ::dup2(fd, 2);
+      ::execl(SPACS_BRIDGE_EXE, SPACS_BRIDGE_EXE, "--instance", instance_.c_str(), nullptr);
+      ::_exit(127);
+    }
+    if (wait_ready && !wait_until_serving(std::chrono::seconds(5))) {
+      throw std::runtime_error("spacs-bridge did not start: " + log());
+    }
+  }
+  ~DaemonProcess() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    std::remove(log_path_.c_str());
+    const std::string path = "/dev/shm/" + bridge::shm::segment_name(instance_);
+    if (killed_) std::remove(path.c_str());
+  }
+
+  // True once a live segment served by this very process exists (a stale one
+  // left by a killed predecessor can look live for up to a second).
+  bool wait_until_serving(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      auto attached = bridge::shm::attach_segment(instance_, std::chrono::milliseconds(100));
+      if (attached.mapping &&
+          attached.mapping->segment().header.daemon_pid == static_cast<std::uint32_t>(pid_)) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  void signal(int sig) {
+    if (sig == SIGKILL) killed_ = true;
+    ::kill(pid_, sig);
+  }
+  // Exit code, or 128 + signal.
+  int wait() {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    reaped_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  std::string log() const {
+    std::ifstream in(log_path_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  const std::string& instance() const { return instance_; }
+  std::string uri() const { return "shm://" + instance_; }
+  pid_t pid() const { return pid_; }
+
+ private:
+  std::string instance_;
+  std::string log_path_;
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  bool killed_ = false;
+};
+
+// Runs `body` in a forked child and returns its exit code (body's return value).
+template <typename F>
+int run_in_child(F&& body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(body());
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace spacs::testing
