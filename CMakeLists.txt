@@ -31,6 +31,14 @@ include(GNUInstallDirs)
 option(SPACS_WERROR "Treat warnings in spacs's own targets as errors (CI turns this on)" OFF)
 option(SPACS_BUILD_TESTS "Build the test suites" ON)
 option(SPACS_BUILD_BENCHMARKS "Build the benchmark suite" ON)
+set(SPACS_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined or thread (presets asan, tsan)")
+
+if(SPACS_SANITIZE)
+  # Applied to everything, tests included, so that a race or an overflow in a
+  # test's use of the library is caught too. Recovery is off: the first report fails the test.
+  add_compile_options(-fsanitize=${SPACS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SPACS_SANITIZE})
+endif()
 
 # --- third-party packages (Debian's, found through find_package) -------------
 find_package(Threads REQUIRED)

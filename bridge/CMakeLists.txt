@@ -17,7 +17,9 @@ set_target_properties(spacs_bridge PROPERTIES EXPORT_NAME bridge OUTPUT_NAME spa
 target_include_directories(spacs_bridge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(spacs_bridge PUBLIC spacs::offsets Threads::Threads PRIVATE Boost::headers)
+# Boost stays a build-time dependency: no public header includes it.
+target_link_libraries(spacs_bridge PUBLIC spacs::offsets Threads::Threads
+                      PRIVATE $<BUILD_INTERFACE:Boost::headers>)
 spacs_target_warnings(spacs_bridge)
 
 # The C API: FSUIPC_User.h with the SDK's names, reachable as #include "FSUIPC_User.h".

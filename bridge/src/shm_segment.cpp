@@ -286,9 +286,18 @@ AttachResult attach_segment(std::string_view instance, std::chrono::milliseconds
 
 Status lock_space(Segment& segment) noexcept {
   timespec deadline{};
+#if defined(__SANITIZE_THREAD__)
+  // GCC 12's ThreadSanitizer does not intercept pthread_mutex_clocklock and
+  // would then report every unlock as unpaired; timedlock (wall clock) it knows.
+  clock_gettime(CLOCK_REALTIME, &deadline);
+  deadline.tv_sec += kLockTimeoutNs / 1'000'000'000;
+  const int rc = pthread_mutex_timedlock(&segment.header.space_lock, &deadline);
+#else
+  // The monotonic clock: a wall-clock step must not shorten or stretch the wait.
   clock_gettime(CLOCK_MONOTONIC, &deadline);
   deadline.tv_sec += kLockTimeoutNs / 1'000'000'000;
   const int rc = pthread_mutex_clocklock(&segment.header.space_lock, CLOCK_MONOTONIC, &deadline);
+#endif
   if (rc == 0) return Status::kOk;
   if (rc == EOWNERDEAD) {
     // The previous holder died inside a batch: undo its partial writes so that

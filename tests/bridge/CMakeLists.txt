@@ -1,8 +1,19 @@
-spacs_add_gtest(bridge_test SOURCES batch_test.cpp host_test.cpp handoff_test.cpp local_transport_test.cpp
-                LIBS spacs::bridge)
+spacs_add_gtest(bridge_test SOURCES batch_test.cpp host_test.cpp LIBS spacs::bridge)
+# Threads handing off through futexes and a shared host: also run under ThreadSanitizer.
+spacs_add_gtest(bridge_concurrency_test SOURCES handoff_test.cpp local_transport_test.cpp
+                LIBS spacs::bridge LABELS "unit;concurrency")
 
 # Multi-process tests against the real daemon.
 spacs_add_gtest(bridge_shm_test SOURCES shm_test.cpp LIBS spacs::bridge LABELS integration TIMEOUT 180)
 target_include_directories(bridge_shm_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(bridge_shm_test PRIVATE SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>")
 add_dependencies(bridge_shm_test spacs-bridge)
+
+# The C API as an existing FSUIPC C program uses it: only FSUIPC_User.h.
+add_executable(c_api_client c_api_client.c)
+target_link_libraries(c_api_client PRIVATE spacs::fsuipc)
+set_target_properties(c_api_client PROPERTIES LINKER_LANGUAGE CXX)
+spacs_c_target_warnings(c_api_client)
+add_test(NAME bridge_c_api COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/c_api_test.sh
+         $<TARGET_FILE:spacs-bridge> $<TARGET_FILE:c_api_client>)
+set_tests_properties(bridge_c_api PROPERTIES LABELS integration TIMEOUT 60)

@@ -149,6 +149,10 @@ TEST_F(ShmTest, RestartedDaemonReclaimsTheStaleSegmentAndClientsReconnect) {
   daemon_.signal(SIGKILL);
   daemon_.wait();
   DaemonProcess restarted(daemon_.instance());
+  // The daemon logs the reclaim just after its segment goes live.
+  for (int i = 0; i < 100 && restarted.log().find("reclaimed") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_NE(restarted.log().find("reclaimed the stale segment"), std::string::npos)
       << restarted.log();
   const auto t0 = Clock::now();

@@ -1,0 +1,91 @@
+/* An FSUIPC client written only against FSUIPC_User.h, as existing FSUIPC C
+ * programs are. Modes:
+ *   c_api_client errors        the SDK's error cases: NOTOPEN, OPEN, NODATA, SIZE, DATA
+ *   c_api_client write VALUE   writes VALUE (hex DWORD) to 0x4000 and closes
+ *   c_api_client read VALUE    exits 0 when 0x4000 holds VALUE
+ *   c_api_client nohost        Open must fail with FSUIPC_ERR_NOFS
+ * The host comes from SPACS_FSUIPC. Exit 0 on success, 1 with a message otherwise. */
+#include "FSUIPC_User.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int fail(const char *what, DWORD result) {
+  fprintf(stderr, "c_api_client: %s (result %u)\n", what, (unsigned)result);
+  return 1;
+}
+
+static int open_checked(void) {
+  DWORD result = 99;
+  if (!FSUIPC_Open(SIM_ANY, &result)) return fail("FSUIPC_Open failed", result);
+  if (result != FSUIPC_ERR_OK) return fail("FSUIPC_Open result not OK", result);
+  if (FSUIPC_Version < 0x19980005) return fail("FSUIPC_Version too old", FSUIPC_Version);
+  if (FSUIPC_FS_Version != SIM_FS2K4) return fail("FSUIPC_FS_Version is not FS2004", FSUIPC_FS_Version);
+  if (FSUIPC_Lib_Version != 2002) return fail("FSUIPC_Lib_Version is not 2002", FSUIPC_Lib_Version);
+  return 0;
+}
+
+static int errors(void) {
+  DWORD result = 0, value = 0;
+  BYTE payload[1000];
+  int accepted = 0;
+  if (FSUIPC_Read(0x3304, 4, &value, &result) || result != FSUIPC_ERR_NOTOPEN)
+    return fail("Read before Open must be NOTOPEN", result);
+  if (FSUIPC_Process(&result) || result != FSUIPC_ERR_NOTOPEN)
+    return fail("Process before Open must be NOTOPEN", result);
+  if (open_checked() != 0) return 1;
+  if (FSUIPC_Open(SIM_ANY, &result) || result != FSUIPC_ERR_OPEN)
+    return fail("second Open must be OPEN", result);
+  if (FSUIPC_Process(&result) || result != FSUIPC_ERR_NODATA)
+    return fail("empty Process must be NODATA", result);
+  if (FSUIPC_Open(SIM_FSX, &result) || result != FSUIPC_ERR_OPEN)
+    return fail("Open while open must not reconnect", result);
+
+  /* SIZE at the SDK's limit: used + 4 + 12 + 1000 > 0x7F00 refuses the 33rd. */
+  memset(payload, 0x5A, sizeof payload);
+  while (FSUIPC_Write(0x6000, sizeof payload, payload, &result)) ++accepted;
+  if (result != FSUIPC_ERR_SIZE) return fail("full batch must be SIZE", result);
+  if (accepted != 32) return fail("wrong number of 1000-byte writes before SIZE", (DWORD)accepted);
+  if (!FSUIPC_Process(&result)) return fail("Process of a full batch failed", result);
+
+  /* A batch the host rejects (offset beyond 0xFFFF) is DATA and changes nothing. */
+  value = 0x11111111;
+  FSUIPC_Write(0x4010, 4, &value, &result);
+  FSUIPC_Read(0xFFFE, 4, &value, &result);
+  if (FSUIPC_Process(&result) || result != FSUIPC_ERR_DATA)
+    return fail("malformed batch must be DATA", result);
+  value = 0xFFFFFFFF;
+  FSUIPC_Read(0x4010, 4, &value, &result);
+  if (!FSUIPC_Process(&result)) return fail("Process after DATA failed", result);
+  if (value != 0) return fail("a rejected batch changed the offset space", value);
+
+  FSUIPC_Close();
+  if (FSUIPC_Read(0x3304, 4, &value, &result) || result != FSUIPC_ERR_NOTOPEN)
+    return fail("Read after Close must be NOTOPEN", result);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  DWORD result = 0, value = 0, expected = 0;
+  if (argc < 2) return fail("usage: c_api_client errors|write VALUE|read VALUE|nohost", 0);
+  if (strcmp(argv[1], "errors") == 0) return errors();
+  if (strcmp(argv[1], "nohost") == 0) {
+    if (FSUIPC_Open(SIM_ANY, &result) || result != FSUIPC_ERR_NOFS)
+      return fail("Open without a host must be NOFS", result);
+    return 0;
+  }
+  if (argc < 3) return fail("missing VALUE", 0);
+  expected = (DWORD)strtoul(argv[2], NULL, 16);
+  if (open_checked() != 0) return 1;
+  if (strcmp(argv[1], "write") == 0) {
+    if (!FSUIPC_Write(0x4000, 4, &expected, &result) || !FSUIPC_Process(&result))
+      return fail("write failed", result);
+  } else {
+    if (!FSUIPC_Read(0x4000, 4, &value, &result) || !FSUIPC_Process(&result))
+      return fail("read failed", result);
+    if (value != expected) return fail("0x4000 does not hold the value written", value);
+  }
+  FSUIPC_Close();
+  return 0;
+}

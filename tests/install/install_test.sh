@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# cmake --install into a fresh prefix, build a user's project against it with
+# find_package(spacs), and run its C and C++ clients against the installed daemon.
+# usage: install_test.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1 src=$2
+work=$(mktemp -d /tmp/spacs-install-XXXXXX)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+test -f "$work/prefix/include/FSUIPC_User.h"
+test -f "$work/prefix/lib/cmake/spacs/spacsConfig.cmake"
+cmake -S "$src/tests/install/consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$work/prefix" \
+      -DSPACS_C_CLIENT_SOURCE="$src/tests/bridge/c_api_client.c" >/dev/null
+cmake --build "$work/consumer" >/dev/null
+"$src/tests/bridge/c_api_test.sh" "$work/prefix/bin/spacs-bridge" "$work/consumer/c_api_client"
+
+instance="install-$$"
+"$work/prefix/bin/spacs-bridge" --instance "$instance" 2>/dev/null &
+daemon=$!
+for _ in $(seq 50); do [ -e "/dev/shm/spacs-$instance" ] && break; sleep 0.05; done
+SPACS_FSUIPC="shm://$instance" "$work/consumer/c_api_client" write 0xABCD1234
+out=$(SPACS_FSUIPC="shm://$instance" "$work/consumer/cpp_client")
+kill -TERM $daemon; wait $daemon
+echo "$out"
+[ "$out" = "0x4000=ABCD1234 fs=7" ]

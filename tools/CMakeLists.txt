@@ -1,0 +1,12 @@
+# tools/: the `spacs` command-line program behind tools/spacs.
+add_executable(spacs
+  cli/main.cpp
+  cli/offsets_command.cpp
+  cli/demo_command.cpp
+  cli/child_process.cpp)
+target_include_directories(spacs PRIVATE cli)
+target_link_libraries(spacs PRIVATE spacs::bridge CLI11::CLI11 nlohmann_json::nlohmann_json
+                      spdlog::spdlog)
+target_compile_definitions(spacs PRIVATE SPACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+spacs_target_warnings(spacs)
+install(TARGETS spacs RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,17 @@
+// The subcommands of the `spacs` program. Each registers itself on the CLI11
+// app and runs when selected; exit codes follow INTERFACES.md (0 ok, 1 the
+// job's check failed, 2 bad usage or input, 3 a peer died or went stale).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace spacs::tools {
+
+// The action of the selected subcommand, returning the process exit code.
+using Action = std::function<int()>;
+
+void add_offsets_command(CLI::App& app, Action& action);
+void add_demo_command(CLI::App& app, Action& action);
+
+}  // namespace spacs::tools

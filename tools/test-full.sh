@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The extended test tier (tools/spacs test --full): what does not fit the fast
+# tier. Each stage prints its own duration; README.md keeps the figures.
+#   1. AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan), fast-tier tests
+#   2. ThreadSanitizer build (preset tsan), concurrency and integration tests
+# usage: test-full.sh BUILD_DIR
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+stage() {
+  local name=$1; shift
+  local start=$SECONDS
+  echo "spacs: extended tier: $name" >&2
+  "$@"
+  echo "spacs: extended tier: $name passed in $((SECONDS - start)) s" >&2
+}
+jobs=$(nproc)
+stage "asan build" cmake --preset asan >/dev/null
+stage "asan build" cmake --build --preset asan -j "$jobs"
+stage "asan tests" ctest --preset asan -j "$jobs"
+stage "tsan build" cmake --preset tsan >/dev/null
+stage "tsan build" cmake --build --preset tsan -j "$jobs"
+stage "tsan tests" ctest --preset tsan
