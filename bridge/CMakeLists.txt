@@ -8,7 +8,11 @@ add_library(spacs_bridge
   src/handoff.cpp
   src/local_transport.cpp
   src/connection.cpp
-  src/client.cpp)
+  src/client.cpp
+  src/crc32.cpp
+  src/offset_log.cpp
+  src/record_ring.cpp
+  src/recorder.cpp)
 if(NOT WIN32)
   target_sources(spacs_bridge PRIVATE src/shm_segment.cpp src/shm_transport.cpp)
 endif()
@@ -34,7 +38,8 @@ spacs_target_warnings(spacs_fsuipc)
 
 if(NOT WIN32)
   add_executable(spacs-bridge daemon/main.cpp daemon/bridge_daemon.cpp)
-  target_link_libraries(spacs-bridge PRIVATE spacs::bridge spdlog::spdlog CLI11::CLI11 Boost::headers)
+  target_link_libraries(spacs-bridge PRIVATE spacs::bridge spdlog::spdlog CLI11::CLI11 Boost::headers
+                      nlohmann_json::nlohmann_json)
   spacs_target_warnings(spacs-bridge)
   install(TARGETS spacs-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

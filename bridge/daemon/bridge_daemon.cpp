@@ -29,6 +29,25 @@ BridgeDaemon::BridgeDaemon(const DaemonOptions& options) : options_(options) {
   if (!created.mapping) throw std::runtime_error(created.error);
   mapping_ = std::move(created.mapping);
   creation_note_ = std::move(created.note);
+  if (!options_.record_path.empty()) {
+    shm::Segment& seg = mapping_->segment();
+    try {
+      recorder_ = std::make_unique<Recorder>(
+          seg.ring, true, options_.record_path, options_.record_metadata,
+          [&seg](std::uint16_t slot, std::uint32_t pid) {
+            if (slot >= seg.clients.size()) return std::string("(no slot)");
+            const ClientSlot& c = seg.clients[slot];
+            // The slot may have been reused since; the name is right while its pid matches.
+            return c.pid == pid ? std::string(c.name.data()) : std::string();
+          },
+          [&seg] {
+            if (shm::lock_space(seg) == Status::kOk) shm::unlock_space(seg);
+          });
+    } catch (...) {
+      shm::retire_segment(*mapping_);
+      throw;
+    }
+  }
   service_thread_ = std::thread([this] { serve_requests(); });
 }
 
@@ -41,6 +60,10 @@ void BridgeDaemon::stop() {
   atomic(seg.header.service_doorbell).fetch_add(1, std::memory_order_seq_cst);
   wake_waiters({&seg.header.service_doorbell, &seg.header.service_waiters, true});
   if (service_thread_.joinable()) service_thread_.join();
+  if (recorder_) {
+    final_recording_ = recorder_->stop();
+    recorder_.reset();
+  }
   shm::retire_segment(*mapping_);
 }
 
@@ -81,7 +104,8 @@ void BridgeDaemon::serve_requests() {
       }
       const std::uint32_t bytes = std::min<std::uint32_t>(slot.request_bytes, kMappingBytes);
       std::span<std::byte> batch(seg.service[i].bytes.data(), bytes);
-      const Status status = shm::apply_locked(seg, batch, static_cast<ClientRole>(slot.role));
+      const BatchOrigin origin{static_cast<std::uint16_t>(i), slot.pid, static_cast<ClientRole>(slot.role)};
+      const Status status = shm::apply_locked(seg, batch, origin);
       slot.reply_status = static_cast<std::uint32_t>(status);
       atomic(slot.request_state).store(static_cast<std::uint32_t>(RequestState::kAnswered),
                                        std::memory_order_seq_cst);
@@ -110,6 +134,7 @@ DaemonStatistics BridgeDaemon::statistics() {
   stats.clients_seen = atomic(seg.header.clients_seen).load();
   stats.lock_recoveries = atomic(seg.header.lock_recoveries).load();
   stats.serviced = serviced_.load();
+  stats.recording = recorder_ ? recorder_->statistics() : final_recording_;
   return stats;
 }
 

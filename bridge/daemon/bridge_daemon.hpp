@@ -13,12 +13,15 @@
 #include <string>
 #include <thread>
 
+#include "spacs/bridge/recorder.hpp"
 #include "spacs/bridge/shm_segment.hpp"
 
 namespace spacs::bridge {
 
 struct DaemonOptions {
   std::string instance = "default";
+  std::string record_path;              // empty: no recording
+  std::string record_metadata = "{}";   // JSON object for the log header (what replay needs)
 };
 
 struct DaemonStatistics {
@@ -29,6 +32,7 @@ struct DaemonStatistics {
   std::uint64_t rejected = 0;
   std::uint64_t serviced = 0;
   std::uint64_t lock_recoveries = 0;
+  RecordingStatistics recording;
 };
 
 class BridgeDaemon {
@@ -56,6 +60,8 @@ class BridgeDaemon {
   DaemonOptions options_;
   std::unique_ptr<shm::MappedSegment> mapping_;
   std::string creation_note_;
+  std::unique_ptr<Recorder> recorder_;
+  RecordingStatistics final_recording_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> serviced_{0};
   std::thread service_thread_;

@@ -11,6 +11,7 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -21,17 +22,22 @@ namespace {
 using spacs::bridge::BridgeDaemon;
 using spacs::bridge::DaemonStatistics;
 
-void log_statistics(const DaemonStatistics& s, const char* when) {
+void log_statistics(const DaemonStatistics& s, const char* when, bool recording) {
   spdlog::info("statistics ({}): clients {} attached, {} seen; batches {}; bytes {}; rejected {}; "
                "serviced {}; dead lock holders recovered {}",
                when, s.clients_attached, s.clients_seen, s.batches, s.bytes, s.rejected, s.serviced,
                s.lock_recoveries);
+  if (recording) {
+    spdlog::info("recording ({}): {} records, {} batches, {} bytes; gaps {}{}", when,
+                 s.recording.records, s.recording.batches, s.recording.bytes, s.recording.gaps,
+                 s.recording.gaps != 0 ? " (batches the recorder could not keep: see README 'Recording')" : "");
+  }
 }
 
 class Server {
  public:
-  explicit Server(BridgeDaemon& daemon)
-      : daemon_(daemon), signals_(io_, SIGINT, SIGTERM, SIGUSR1), heartbeat_(io_) {}
+  Server(BridgeDaemon& daemon, bool recording)
+      : daemon_(daemon), recording_(recording), signals_(io_, SIGINT, SIGTERM, SIGUSR1), heartbeat_(io_) {}
 
   void run() {
     do_wait_signal();
@@ -46,7 +52,7 @@ class Server {
   void on_signal(const boost::system::error_code& ec, int signal) {
     if (ec) return;
     if (signal == SIGUSR1) {
-      log_statistics(daemon_.statistics(), "SIGUSR1");
+      log_statistics(daemon_.statistics(), "SIGUSR1", recording_);
       do_wait_signal();
       return;
     }
@@ -64,6 +70,7 @@ class Server {
   }
 
   BridgeDaemon& daemon_;
+  bool recording_;
   boost::asio::io_context io_;
   boost::asio::signal_set signals_;
   boost::asio::steady_timer heartbeat_;
@@ -81,6 +88,10 @@ int main(int argc, char** argv) {
   spacs::bridge::DaemonOptions options;
   app.add_option("--instance", options.instance, "instance name (clients use shm://NAME)")
       ->capture_default_str();
+  app.add_option("--record", options.record_path,
+                 "record every batch and reply into this offset log (.sol)");
+  app.add_option("--record-metadata", options.record_metadata,
+                 "JSON object stored in the log header (scenario, aircraft, strategy, seed, step_s)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -89,14 +100,20 @@ int main(int argc, char** argv) {
   }
 
   try {
+    const auto metadata = nlohmann::json::parse(options.record_metadata, nullptr, false);
+    if (metadata.is_discarded() || !metadata.is_object()) {
+      spdlog::error("--record-metadata must be a JSON object, got: {}", options.record_metadata);
+      return 2;
+    }
     BridgeDaemon daemon(options);
     if (!daemon.creation_note().empty()) spdlog::warn("{}", daemon.creation_note());
     spdlog::info("serving instance '{}' at /dev/shm/spacs-{} (pid {})", options.instance,
                  options.instance, ::getpid());
-    Server server(daemon);
+    if (!options.record_path.empty()) spdlog::info("recording to {}", options.record_path);
+    Server server(daemon, !options.record_path.empty());
     server.run();
     daemon.stop();
-    log_statistics(daemon.statistics(), "exit");
+    log_statistics(daemon.statistics(), "exit", !options.record_path.empty());
     spdlog::info("segment removed; bye");
     return 0;
   } catch (const std::exception& e) {

@@ -1,6 +1,10 @@
 #include "spacs/bridge/local_transport.hpp"
 
+#include <unistd.h>
+
 #include <map>
+#include <stdexcept>
+
 
 namespace spacs::bridge {
 namespace {
@@ -8,12 +12,13 @@ namespace {
 class LocalConnection final : public Connection {
  public:
   LocalConnection(std::shared_ptr<LocalHost> host, const ConnectOptions& options, std::string uri)
-      : host_(std::move(host)), role_(options.role), policy_(options.handoff), uri_(std::move(uri)) {
-    host_->note_connected();
+      : host_(std::move(host)), policy_(options.handoff), uri_(std::move(uri)) {
+    origin_ = {host_->note_connected(options.application_name),
+               static_cast<std::uint32_t>(::getpid()), options.role};
   }
 
   Status transact(std::span<std::byte> batch) noexcept override {
-    return host_->process(batch, role_).accepted() ? Status::kOk : Status::kData;
+    return host_->process(batch, origin_).accepted() ? Status::kOk : Status::kData;
   }
 
   Status wait_doorbell(std::uint16_t address, std::uint32_t last_seen,
@@ -25,7 +30,7 @@ class LocalConnection final : public Connection {
 
  private:
   std::shared_ptr<LocalHost> host_;
-  ClientRole role_;
+  BatchOrigin origin_;
   HandoffPolicy policy_;
   std::string uri_;
 };
@@ -51,11 +56,17 @@ std::shared_ptr<LocalHost> LocalHost::named(const std::string& name) {
   return host;
 }
 
-HostOutcome LocalHost::process(std::span<std::byte> batch, ClientRole role) noexcept {
+HostOutcome LocalHost::process(std::span<std::byte> batch, const BatchOrigin& origin) noexcept {
   HostOutcome outcome;
   {
     std::lock_guard lock(mutex_);
-    outcome = apply_batch(batch, *space_, role, nullptr);
+    outcome = apply_batch(batch, *space_, origin.role, nullptr);
+    if (ring_ && std::atomic_ref<std::uint32_t>(ring_->enabled).load(std::memory_order_acquire) != 0) {
+      const std::size_t bytes =
+          outcome.accepted() ? std::min(outcome.check.total_bytes(), batch.size()) : batch.size();
+      ring_append(*ring_, origin, frame_counter(*space_), monotonic_ns(),
+                  outcome.accepted() ? Status::kOk : Status::kData, batch.first(bytes), false);
+    }
   }
   for (std::size_t i = 0; i < kDoorbellAddresses.size(); ++i) {
     if ((outcome.doorbells_rung & (1u << i)) == 0) continue;
@@ -77,9 +88,33 @@ Status LocalHost::wait_doorbell(std::uint16_t address, std::uint32_t last_seen,
   return r == WaitResult::kChanged ? Status::kOk : Status::kTimeout;
 }
 
-void LocalHost::note_connected() {
-  std::lock_guard lock(mutex_);
-  note_application_connected(*space_);
+std::uint16_t LocalHost::note_connected(const std::string& application_name) {
+  {
+    std::lock_guard lock(mutex_);
+    note_application_connected(*space_);
+  }
+  std::lock_guard names_lock(names_mutex_);
+  names_.push_back(application_name);
+  return static_cast<std::uint16_t>(names_.size() - 1);
+}
+
+void LocalHost::start_recording(const std::string& path, const std::string& metadata_json) {
+  if (recorder_) throw std::runtime_error("this in-process host is already recording to " + recorder_->path());
+  if (!ring_) ring_ = std::make_unique<RecordRing>();
+  recorder_ = std::make_unique<Recorder>(
+      *ring_, false, path, metadata_json,
+      [this](std::uint16_t slot, std::uint32_t) {
+        std::lock_guard lock(names_mutex_);
+        return slot < names_.size() ? names_[slot] : std::string();
+      },
+      [this] { std::lock_guard lock(mutex_); });
+}
+
+RecordingStatistics LocalHost::stop_recording() {
+  if (!recorder_) return {};
+  RecordingStatistics stats = recorder_->stop();
+  recorder_.reset();
+  return stats;
 }
 
 OffsetSpace LocalHost::snapshot() {

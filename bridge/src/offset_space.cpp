@@ -34,6 +34,10 @@ void note_application_connected(OffsetSpace& space) {
   if (count < 255) store_le<std::uint8_t>(p, static_cast<std::uint8_t>(count + 1));
 }
 
+std::uint32_t frame_counter(const OffsetSpace& space) {
+  return load_le<std::uint32_t>(space.at(entry(OffsetId::kSpacsFrameCounter).address));
+}
+
 void tick_host_heartbeat(OffsetSpace& space) {
   space.word(entry(OffsetId::kSpacsHostHeartbeat).address).fetch_add(1, std::memory_order_release);
   std::byte* activity = space.at(entry(OffsetId::kActivityCounter).address);

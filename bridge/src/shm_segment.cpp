@@ -19,6 +19,7 @@
 
 #include "spacs/bridge/handoff.hpp"
 #include "spacs/offsets/catalog.hpp"
+#include "spacs/offsets/raw_type.hpp"
 
 namespace spacs::bridge::shm {
 namespace {
@@ -320,12 +321,20 @@ void ring_doorbells(Segment& segment, std::uint8_t rung) noexcept {
   }
 }
 
-Status apply_locked(Segment& segment, std::span<std::byte> batch, ClientRole role) noexcept {
+Status apply_locked(Segment& segment, std::span<std::byte> batch, const BatchOrigin& origin) noexcept {
   if (Status s = lock_space(segment); s != Status::kOk) return s;
-  const HostOutcome outcome = apply_batch(batch, segment.space, role, &segment.journal);
+  const HostOutcome outcome = apply_batch(batch, segment.space, origin.role, &segment.journal);
+  const Status status = outcome.accepted() ? Status::kOk : Status::kData;
+  if (atomic(segment.ring.enabled).load(std::memory_order_acquire) != 0) {
+    // Under the lock, so the log has the batches in the order they were applied.
+    const std::size_t bytes =
+        outcome.accepted() ? std::min(outcome.check.total_bytes(), batch.size()) : batch.size();
+    ring_append(segment.ring, origin, frame_counter(segment.space), monotonic_ns(), status,
+                batch.first(bytes), true);
+  }
   unlock_space(segment);
   ring_doorbells(segment, outcome.doorbells_rung);
-  return outcome.accepted() ? Status::kOk : Status::kData;
+  return status;
 }
 
 }  // namespace spacs::bridge::shm

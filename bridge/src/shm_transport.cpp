@@ -35,6 +35,7 @@ std::atomic_ref<T> atomic(T& field) {
 }
 
 constexpr std::int64_t kReattachIntervalNs = 100'000'000;
+constexpr std::uint16_t kNoSlot = 0xFFFF;  // recorded when all client slots were taken
 // Serviced mode: how long a client waits for the daemon's answer.
 constexpr std::int64_t kServiceTimeoutNs = 2'000'000'000;
 
@@ -120,10 +121,12 @@ class ShmConnection final : public Connection {
                   std::min(options_.application_name.size(), slot.name.size() - 1));
       atomic(slot.request_state).store(static_cast<std::uint32_t>(RequestState::kIdle));
       slot_ = &slot;
+      origin_ = {static_cast<std::uint16_t>(&slot - segment_->clients.data()), pid, options_.role};
       return;
     }
     // All slots taken: local mode still works; serviced mode cannot.
     slot_ = nullptr;
+    origin_ = {kNoSlot, pid, options_.role};
   }
 
   void release_slot() {
@@ -156,7 +159,7 @@ class ShmConnection final : public Connection {
   }
 
   Status transact_local(std::span<std::byte> batch) noexcept {
-    return shm::apply_locked(*segment_, batch, options_.role);
+    return shm::apply_locked(*segment_, batch, origin_);
   }
 
   Status transact_serviced(std::span<std::byte> batch) noexcept {
@@ -193,6 +196,7 @@ class ShmConnection final : public Connection {
   std::unique_ptr<shm::MappedSegment> mapping_;
   Segment* segment_ = nullptr;
   ClientSlot* slot_ = nullptr;
+  BatchOrigin origin_;
   std::uint64_t generation_ = 0;
   std::int64_t last_reattach_ns_ = 0;
 };

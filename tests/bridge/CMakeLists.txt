@@ -1,4 +1,4 @@
-spacs_add_gtest(bridge_test SOURCES batch_test.cpp host_test.cpp LIBS spacs::bridge)
+spacs_add_gtest(bridge_test SOURCES batch_test.cpp host_test.cpp offset_log_test.cpp LIBS spacs::bridge)
 # Threads handing off through futexes and a shared host: also run under ThreadSanitizer.
 spacs_add_gtest(bridge_concurrency_test SOURCES handoff_test.cpp local_transport_test.cpp
                 LIBS spacs::bridge LABELS "unit;concurrency")
@@ -17,3 +17,9 @@ spacs_c_target_warnings(c_api_client)
 add_test(NAME bridge_c_api COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/c_api_test.sh
          $<TARGET_FILE:spacs-bridge> $<TARGET_FILE:c_api_client>)
 set_tests_properties(bridge_c_api PROPERTIES LABELS integration TIMEOUT 60)
+
+spacs_add_gtest(bridge_recording_test SOURCES recording_test.cpp LIBS spacs::bridge
+                LABELS "integration;concurrency" TIMEOUT 120)
+target_include_directories(bridge_recording_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(bridge_recording_test PRIVATE SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>")
+add_dependencies(bridge_recording_test spacs-bridge)

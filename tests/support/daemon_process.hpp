@@ -28,13 +28,19 @@ inline std::string unique_instance(const std::string& stem) {
 
 class DaemonProcess {
  public:
-  explicit DaemonProcess(std::string instance, bool wait_ready = true)
+  explicit DaemonProcess(std::string instance, bool wait_ready = true,
+                         std::vector<std::string> extra_args = {})
       : instance_(std::move(instance)), log_path_("/tmp/spacs-test-" + instance_ + ".log") {
+    std::vector<std::string> args{SPACS_BRIDGE_EXE, "--instance", instance_};
+    args.insert(args.end(), extra_args.begin(), extra_args.end());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
     pid_ = ::fork();
     if (pid_ == 0) {
       const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
       ::dup2(fd, 2);
-      ::execl(SPACS_BRIDGE_EXE, SPACS_BRIDGE_EXE, "--instance", instance_.c_str(), nullptr);
+      ::execv(SPACS_BRIDGE_EXE, argv.data());
       ::_exit(127);
     }
     if (wait_ready && !wait_until_serving(std::chrono::seconds(5))) {

@@ -11,9 +11,12 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "spacs/bridge/connection.hpp"
 #include "spacs/bridge/offset_space.hpp"
+#include "spacs/bridge/record_ring.hpp"
+#include "spacs/bridge/recorder.hpp"
 
 namespace spacs::bridge {
 
@@ -24,11 +27,17 @@ class LocalHost {
   // The process-wide host called `name`, created on first use.
   static std::shared_ptr<LocalHost> named(const std::string& name);
 
-  HostOutcome process(std::span<std::byte> batch, ClientRole role) noexcept;
+  HostOutcome process(std::span<std::byte> batch, const BatchOrigin& origin) noexcept;
   Status wait_doorbell(std::uint16_t address, std::uint32_t last_seen,
                        std::chrono::nanoseconds timeout, const HandoffPolicy& policy,
                        std::uint32_t& now_value) noexcept;
-  void note_connected();
+  // Registers a connection: its slot number in recordings and its name.
+  std::uint16_t note_connected(const std::string& application_name);
+
+  // Records every batch into an offset log, as spacs-bridge --record does
+  // (in-process runs). Throws std::runtime_error when the log cannot be created.
+  void start_recording(const std::string& path, const std::string& metadata_json);
+  RecordingStatistics stop_recording();
 
   // A copy of the offset space, taken under the lock (tests, diagnostics).
   OffsetSpace snapshot();
@@ -37,6 +46,10 @@ class LocalHost {
   std::mutex mutex_;
   std::unique_ptr<OffsetSpace> space_;
   std::array<std::uint32_t, kDoorbellAddresses.size()> doorbell_waiters_{};
+  std::mutex names_mutex_;  // apart from mutex_: the recorder looks names up while producers hold mutex_
+  std::vector<std::string> names_;  // by slot
+  std::unique_ptr<RecordRing> ring_;
+  std::unique_ptr<Recorder> recorder_;
 };
 
 // A connection to a given in-process host (tests build hosts directly).

@@ -36,6 +36,10 @@ void initialize_offset_space(OffsetSpace& space);
 // connecting (saturating at 255, as FSUIPC does).
 void note_application_connected(OffsetSpace& space);
 
+// The simulator's frame counter (0x66CC) as it stands: the frame a recorded
+// batch is filed under.
+std::uint32_t frame_counter(const OffsetSpace& space);
+
 // One host heartbeat tick: advances 0x66E8 (spacs host heartbeat) and 0x337E
 // (FSUIPC's activity counter).
 void tick_host_heartbeat(OffsetSpace& space);

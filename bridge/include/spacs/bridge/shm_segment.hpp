@@ -10,6 +10,7 @@
 //   WriteJournal    undo log of the batch being applied (robust atomicity)
 //   OffsetSpace     the 64 KiB FSUIPC offset space
 //   ServiceBuffer[] serviced mode: each client's request/reply buffer
+//   RecordRing      applied batches on their way to the offset log (record_ring.hpp)
 //
 // Every field is a plain integer accessed through std::atomic_ref where other
 // processes read it concurrently; the only OS object is a process-shared,
@@ -30,12 +31,13 @@
 #include "spacs/bridge/batch.hpp"
 #include "spacs/bridge/host.hpp"
 #include "spacs/bridge/offset_space.hpp"
+#include "spacs/bridge/record_ring.hpp"
 #include "spacs/bridge/status.hpp"
 
 namespace spacs::bridge::shm {
 
 inline constexpr std::uint64_t kSegmentMagic = 0x4D48535343415053ull;  // "SPACSSHM"
-inline constexpr std::uint32_t kLayoutVersion = 1;
+inline constexpr std::uint32_t kLayoutVersion = 2;
 inline constexpr std::size_t kMaxClients = 64;
 // INTERFACES.md: the heartbeat ticks at least every 100 ms; a segment whose
 // heartbeat is older than 1 s is stale.
@@ -104,6 +106,7 @@ struct Segment {
   WriteJournal journal;
   OffsetSpace space;
   std::array<ServiceBuffer, kMaxClients> service;
+  RecordRing ring;
 };
 static_assert(std::is_trivially_copyable_v<Segment>, "the segment must be pointer-free");
 static_assert(std::atomic_ref<std::uint32_t>::is_always_lock_free);
@@ -167,8 +170,9 @@ void unlock_space(Segment& segment) noexcept;
 // Wakes the sleepers of every doorbell in `rung` (HostOutcome::doorbells_rung).
 void ring_doorbells(Segment& segment, std::uint8_t rung) noexcept;
 
-// Applies `batch` for `role` under the robust lock and rings the doorbells it
-// wrote: the one way a batch meets a segment's offset space.
-Status apply_locked(Segment& segment, std::span<std::byte> batch, ClientRole role) noexcept;
+// Applies `batch` for its origin under the robust lock, copies it into the
+// recording ring when recording is on, and rings the doorbells it wrote: the
+// one way a batch meets a segment's offset space.
+Status apply_locked(Segment& segment, std::span<std::byte> batch, const BatchOrigin& origin) noexcept;
 
 }  // namespace spacs::bridge::shm

@@ -1,0 +1,15 @@
+// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320): the per-record
+// checksum of offset logs. Slicing-by-8, so that checksumming does not limit
+// how fast the daemon drains a recording.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace spacs::bridge {
+
+// CRC of `data`, continuing from `crc` (pass the previous result to chain).
+std::uint32_t crc32(std::span<const std::byte> data, std::uint32_t crc = 0) noexcept;
+
+}  // namespace spacs::bridge

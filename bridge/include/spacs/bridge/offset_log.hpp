@@ -1,0 +1,132 @@
+// The offset log (.sol): every batch a host applied, with its replies, in the
+// order the host applied them. Format version 1, little-endian:
+//
+//   file header   magic "SPACSOL\x1a", u32 format version, u32 header bytes,
+//                 u64 offset-catalog identity, i64 start (Unix ns), u32 metadata
+//                 bytes, metadata (UTF-8 JSON: scenario, aircraft, strategy, seed,
+//                 step_s, spacs_version, ...), u32 CRC-32 of all of the above
+//   records       back to back, append-only, each a 48-byte header
+//                   u32 sync "REC1", u32 payload bytes, u32 CRC-32 (of the header
+//                   from `type` on, and the payload), u16 type, u16 client slot,
+//                   u64 sequence, i64 time (ns since the log started), u32 frame
+//                   (0x66CC when applied), u32 status (bridge::Status), u32 client
+//                   pid, u8 role, 3 reserved bytes
+//                 then the payload:
+//                   kBatch   the batch after the host answered it (writes and
+//                            replies), pDest fields zeroed so that logs of equal
+//                            runs are byte-identical
+//                   kClient  the client's application name (first record of a slot/pid)
+//                   kGap     u64 count of batches the recorder could not keep
+//                   kEnd     u64 records, u64 gaps: written on an orderly close
+//
+// A log cut by a crash reads back up to its last whole record; a reader tells
+// a damaged file's "corrupt" (bad checksum or sync: record number and byte
+// offset) from "truncated" (ends inside a record: how many whole records).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "spacs/bridge/host.hpp"
+#include "spacs/bridge/status.hpp"
+
+namespace spacs::bridge::log {
+
+inline constexpr std::uint32_t kFormatVersion = 1;
+inline constexpr std::uint32_t kRecordSync = 0x31434552;  // "REC1"
+inline constexpr std::size_t kRecordHeaderBytes = 48;
+inline constexpr std::size_t kMaxPayloadBytes = kMappingBytes;
+inline constexpr char kMagic[8] = {'S', 'P', 'A', 'C', 'S', 'O', 'L', '\x1a'};
+
+enum class RecordType : std::uint16_t { kBatch = 1, kClient = 2, kGap = 3, kEnd = 4 };
+
+struct RecordInfo {
+  RecordType type = RecordType::kBatch;
+  std::uint16_t client_slot = 0;
+  std::uint64_t sequence = 0;
+  std::int64_t time_ns = 0;
+  std::uint32_t frame = 0;
+  Status status = Status::kOk;
+  std::uint32_t client_pid = 0;
+  ClientRole role = ClientRole::kClient;
+};
+
+struct Record {
+  RecordInfo info;
+  std::vector<std::byte> payload;
+  std::uint64_t byte_offset = 0;  // where the record starts in the file
+};
+
+struct Header {
+  std::uint32_t format_version = kFormatVersion;
+  std::uint64_t catalog_identity = 0;
+  std::int64_t start_unix_ns = 0;
+  std::string metadata_json = "{}";
+};
+
+// Zeroes the pDest fields of the READ records in `batch` (a valid batch).
+void clear_client_pointers(std::span<std::byte> batch) noexcept;
+
+// Appends records to a log file. Set-up throws std::runtime_error with the
+// path and the reason; append() is for the recording thread, not a hot path.
+class Writer {
+ public:
+  Writer(const std::string& path, const Header& header);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  void append(RecordInfo info, std::span<const std::byte> payload);
+  // Writes the kEnd record and closes the file.
+  void close(std::uint64_t gaps);
+  std::uint64_t records() const { return records_; }
+  std::uint64_t bytes() const { return bytes_; }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::uint64_t records_ = 0;
+  std::uint64_t bytes_ = 0;
+};
+
+enum class ReadState : std::uint8_t {
+  kComplete,    // ends with an end record
+  kUnfinished,  // ends after a whole record but without an end record (writer killed)
+  kTruncated,   // ends inside a record
+  kCorrupt,     // a record's sync or checksum is wrong
+};
+
+// Reads a log record by record. Opening throws std::runtime_error naming the
+// file and what is wrong with its header (not a log, unknown version, corrupt).
+class Reader {
+ public:
+  explicit Reader(const std::string& path);
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  const Header& header() const { return header_; }
+  // The next whole, valid record; nullopt at the end or at damage (see state()).
+  std::optional<Record> next();
+  ReadState state() const { return state_; }
+  // "truncated: ends inside record 12 at byte 3456 after 11 whole records", etc.
+  const std::string& problem() const { return problem_; }
+  std::uint64_t records_read() const { return records_read_; }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  Header header_;
+  std::uint64_t position_ = 0;
+  std::uint64_t records_read_ = 0;
+  bool ended_ = false;
+  ReadState state_ = ReadState::kUnfinished;
+  std::string problem_;
+};
+
+}  // namespace spacs::bridge::log

@@ -1,0 +1,67 @@
+// The recorder: a thread that drains a RecordRing into an offset log. The
+// daemon runs one for `spacs-bridge --record FILE`; an in-process LocalHost
+// runs one for in-process runs. See record_ring.hpp for back-pressure.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "spacs/bridge/offset_log.hpp"
+#include "spacs/bridge/record_ring.hpp"
+
+namespace spacs::bridge {
+
+struct RecordingStatistics {
+  std::uint64_t records = 0;  // written to the log
+  std::uint64_t batches = 0;
+  std::uint64_t gaps = 0;     // batches the ring could not keep (counted, never silent)
+  std::uint64_t bytes = 0;
+};
+
+class Recorder {
+ public:
+  // The application name of the client in a slot (for the log's kClient records).
+  using NameLookup = std::function<std::string(std::uint16_t slot, std::uint32_t pid)>;
+  // Makes every producer pass through the space lock once (locks and unlocks it),
+  // so that no append is still in flight when recording stops.
+  using Quiesce = std::function<void()>;
+
+  // Opens the log (throws std::runtime_error naming the path) and enables the ring.
+  Recorder(RecordRing& ring, bool process_shared, const std::string& path,
+           const std::string& metadata_json, NameLookup names, Quiesce quiesce);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  // Disables the ring, drains what is left and closes the log with its end record.
+  RecordingStatistics stop();
+  RecordingStatistics statistics() const;
+  const std::string& path() const { return path_; }
+
+ private:
+  void run();
+  void drain();
+
+  RecordRing& ring_;
+  bool process_shared_;
+  std::string path_;
+  NameLookup names_;
+  Quiesce quiesce_;
+  std::unique_ptr<log::Writer> writer_;
+  std::int64_t start_ns_;
+  std::map<std::pair<std::uint16_t, std::uint32_t>, bool> clients_seen_;
+  std::vector<std::byte> scratch_;
+  std::vector<std::byte> batch_copy_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<std::uint64_t> records_{0}, batches_{0}, gaps_{0}, bytes_{0};
+  bool stopped_ = false;
+  std::thread thread_;
+};
+
+}  // namespace spacs::bridge

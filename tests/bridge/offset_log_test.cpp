@@ -1,0 +1,228 @@
+// The offset log format: round trip, and the diagnosis of damaged files
+// (INTERFACES.md: "corrupt" with record number and byte offset, "truncated"
+// with the count of whole records).
+#include "spacs/bridge/offset_log.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "spacs/bridge/batch.hpp"
+#include "spacs/bridge/crc32.hpp"
+#include "spacs/bridge/record_ring.hpp"
+
+namespace spacs::bridge {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Crc32Test, StandardCheckValue) {
+  // The CRC-32/ISO-HDLC check value of "123456789" is 0xCBF43926.
+  const char text[] = "123456789";
+  EXPECT_EQ(crc32(std::as_bytes(std::span(text, 9))), 0xCBF43926u);
+  // Chaining equals one pass.
+  const auto all = std::as_bytes(std::span(text, 9));
+  EXPECT_EQ(crc32(all.subspan(4), crc32(all.first(4))), 0xCBF43926u);
+  EXPECT_EQ(crc32({}), 0u);
+}
+
+class OffsetLogTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = (fs::temp_directory_path() / ("spacs-log-test-" + std::to_string(::getpid()) + ".sol")).string();
+  }
+  void TearDown() override { fs::remove(path_); }
+
+  // Writes `n` batch records and an end record; returns the record offsets.
+  std::vector<std::uint64_t> write_log(int n, bool close = true) {
+    log::Header header;
+    header.catalog_identity = 0x1122334455667788ull;
+    header.metadata_json = R"({"scenario":"herbst-case1","seed":7})";
+    log::Writer writer(path_, header);
+    std::vector<std::uint64_t> offsets;
+    for (int i = 0; i < n; ++i) {
+      std::array<std::byte, kMappingBytes> storage{};
+      BatchWriter batch(storage);
+      const std::uint32_t value = 1000u + static_cast<std::uint32_t>(i);
+      batch.add_write(0x4000, 4, &value);
+      log::RecordInfo info;
+      info.client_slot = static_cast<std::uint16_t>(i % 3);
+      info.frame = static_cast<std::uint32_t>(i);
+      info.time_ns = i * 1000;
+      offsets.push_back(writer.bytes());
+      writer.append(info, batch.finish());
+    }
+    if (close) writer.close(0);
+    return offsets;
+  }
+
+  std::vector<char> file_bytes() {
+    std::ifstream in(path_, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  void put_file(const std::vector<char>& bytes) {
+    std::ofstream out(path_, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+
+  std::string path_;
+};
+
+TEST_F(OffsetLogTest, RoundTrip) {
+  write_log(5);
+  log::Reader reader(path_);
+  EXPECT_EQ(reader.header().catalog_identity, 0x1122334455667788ull);
+  EXPECT_EQ(reader.header().metadata_json, R"({"scenario":"herbst-case1","seed":7})");
+  int batches = 0;
+  while (auto record = reader.next()) {
+    if (record->info.type != log::RecordType::kBatch) continue;
+    EXPECT_EQ(record->info.sequence, static_cast<std::uint64_t>(batches));
+    EXPECT_EQ(record->info.frame, static_cast<std::uint32_t>(batches));
+    EXPECT_EQ(record->info.client_slot, batches % 3);
+    EXPECT_TRUE(check_batch(record->payload).ok());
+    std::uint32_t value = 0;
+    std::memcpy(&value, record->payload.data() + kWriteHeaderBytes, 4);
+    EXPECT_EQ(value, 1000u + static_cast<std::uint32_t>(batches));
+    ++batches;
+  }
+  EXPECT_EQ(batches, 5);
+  EXPECT_EQ(reader.state(), log::ReadState::kComplete);
+}
+
+TEST_F(OffsetLogTest, LogWithoutEndRecordIsUnfinishedButWhole) {
+  write_log(3, /*close=*/false);
+  log::Reader reader(path_);
+  int n = 0;
+  while (reader.next()) ++n;
+  EXPECT_EQ(n, 3);
+  EXPECT_EQ(reader.state(), log::ReadState::kUnfinished);
+}
+
+TEST_F(OffsetLogTest, TruncationIsReportedWithTheWholeRecordCount) {
+  const std::vector<std::uint64_t> offsets = write_log(4);
+  const std::vector<char> whole = file_bytes();
+  // Cut inside record 2's header, then inside its payload.
+  for (std::uint64_t cut : {offsets[2] + 10, offsets[2] + log::kRecordHeaderBytes + 3}) {
+    put_file(std::vector<char>(whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(cut)));
+    log::Reader reader(path_);
+    int n = 0;
+    while (reader.next()) ++n;
+    EXPECT_EQ(n, 2);
+    EXPECT_EQ(reader.state(), log::ReadState::kTruncated);
+    EXPECT_NE(reader.problem().find("truncated"), std::string::npos);
+    EXPECT_NE(reader.problem().find("after 2 whole records"), std::string::npos) << reader.problem();
+  }
+}
+
+TEST_F(OffsetLogTest, CorruptionNamesTheRecordAndItsByteOffset) {
+  const std::vector<std::uint64_t> offsets = write_log(4);
+  std::vector<char> bytes = file_bytes();
+  bytes[offsets[1] + log::kRecordHeaderBytes + 2] ^= 0x40;  // flip a payload bit of record 1
+  put_file(bytes);
+  log::Reader reader(path_);
+  int n = 0;
+  while (reader.next()) ++n;
+  EXPECT_EQ(n, 1);
+  EXPECT_EQ(reader.state(), log::ReadState::kCorrupt);
+  EXPECT_NE(reader.problem().find("corrupt: bad checksum in record 1 at byte " + std::to_string(offsets[1])),
+            std::string::npos)
+      << reader.problem();
+}
+
+TEST_F(OffsetLogTest, DamagedHeadersAreRefusedWithAReason) {
+  write_log(1);
+  std::vector<char> bytes = file_bytes();
+  auto expect_refused = [&](const std::vector<char>& b, const std::string& words) {
+    put_file(b);
+    try {
+      log::Reader reader(path_);
+      ADD_FAILURE() << "accepted a damaged header";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  std::vector<char> magic = bytes;
+  magic[0] = 'X';
+  expect_refused(magic, "not a spacs offset log");
+  std::vector<char> version = bytes;
+  version[8] = 9;
+  expect_refused(version, "format version 9");
+  std::vector<char> metadata = bytes;
+  metadata[40] ^= 1;  // a metadata byte: the header checksum catches it
+  expect_refused(metadata, "corrupt: header checksum");
+  expect_refused(std::vector<char>(bytes.begin(), bytes.begin() + 20), "truncated");
+}
+
+TEST(ClearClientPointersTest, ZeroesOnlyPdest) {
+  std::array<std::byte, kMappingBytes> storage{};
+  BatchWriter batch(storage);
+  std::uint32_t dest = 0;
+  const std::uint32_t data = 0xAABBCCDD;
+  batch.add_read(0x4000, 4, &dest);
+  batch.add_write(0x4004, 4, &data);
+  batch.add_read(0x4008, 4, reinterpret_cast<void*>(std::uintptr_t{0x6C756150}), ReadFormat::k32);
+  auto bytes = batch.finish();
+  std::vector<std::byte> before(bytes.begin(), bytes.end());
+  log::clear_client_pointers(bytes);
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    const bool pdest64 = i >= 12 && i < 20;
+    const bool pdest32 = i >= 20 + 4 + 16 + 12 && i < 20 + 4 + 16 + 16;
+    if (pdest64 || pdest32) {
+      EXPECT_EQ(bytes[i], std::byte{0}) << i;
+    } else {
+      EXPECT_EQ(bytes[i], before[i]) << i;
+    }
+  }
+}
+
+TEST(RecordRingTest, KeepsOrderAcrossTheWrapAndReportsGaps) {
+  auto ring = std::make_unique<RecordRing>();
+  std::vector<std::byte> scratch;
+  std::vector<std::byte> batch(30000, std::byte{0});
+  std::vector<std::uint32_t> frames;
+  std::uint64_t gap_total = 0;
+  auto sink = [&](const RingEntryHeader& h, std::span<const std::byte> payload) {
+    if (h.type == kRingGap) {
+      std::uint64_t n = 0;
+      std::memcpy(&n, payload.data(), 8);
+      gap_total += n;
+      return;
+    }
+    EXPECT_EQ(payload.size(), batch.size());
+    EXPECT_EQ(static_cast<std::uint8_t>(payload[0]), static_cast<std::uint8_t>(h.frame & 0xFF));
+    frames.push_back(h.frame);
+  };
+  std::uint32_t frame = 0;
+  // Three passes over the 16 MiB ring, draining halfway: entries straddle the end.
+  for (int pass = 0; pass < 6; ++pass) {
+    for (int i = 0; i < 280; ++i, ++frame) {
+      batch[0] = static_cast<std::byte>(frame & 0xFF);
+      ASSERT_TRUE(ring_append(*ring, {1, 2, ClientRole::kClient}, frame, 0, Status::kOk, batch, false));
+    }
+    ring_drain(*ring, sink, false, scratch);
+  }
+  ASSERT_EQ(frames.size(), frame);
+  for (std::uint32_t i = 0; i < frame; ++i) ASSERT_EQ(frames[i], i);
+
+  // No consumer: once full, an append waits kRecordWaitNs, then drops and counts.
+  std::uint32_t appended = 0, dropped = 0;
+  for (int i = 0; i < 600; ++i, ++frame) {
+    batch[0] = static_cast<std::byte>(frame & 0xFF);
+    (ring_append(*ring, {1, 2, ClientRole::kClient}, frame, 0, Status::kOk, batch, false) ? appended : dropped)++;
+  }
+  EXPECT_GT(dropped, 0u);
+  EXPECT_EQ(ring->dropped, dropped);
+  frames.clear();
+  ring_drain(*ring, sink, false, scratch);
+  batch[0] = static_cast<std::byte>(frame & 0xFF);
+  ASSERT_TRUE(ring_append(*ring, {1, 2, ClientRole::kClient}, frame, 0, Status::kOk, batch, false));
+  ring_drain(*ring, sink, false, scratch);
+  EXPECT_EQ(frames.size(), appended + 1);
+  EXPECT_EQ(gap_total, dropped) << "every dropped batch must be reported in a gap entry";
+}
+
+}  // namespace
+}  // namespace spacs::bridge
