@@ -12,7 +12,8 @@ add_library(spacs_bridge
   src/crc32.cpp
   src/offset_log.cpp
   src/record_ring.cpp
-  src/recorder.cpp)
+  src/recorder.cpp
+  src/replay_transport.cpp)
 if(NOT WIN32)
   target_sources(spacs_bridge PRIVATE src/shm_segment.cpp src/shm_transport.cpp)
 endif()

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "spacs/bridge/local_transport.hpp"
+#include "spacs/bridge/replay_transport.hpp"
 #include "spacs/bridge/shm_transport.hpp"
 
 namespace spacs::bridge {
@@ -35,8 +36,19 @@ OpenResult open_connection(std::string_view uri, const ConnectOptions& options) 
     result.connection = connect_local(LocalHost::named(name), options, std::string(uri));
     return result;
   }
+  if (uri.starts_with("replay:")) {
+    try {
+      ReplayOptions replay;
+      replay.client_name = options.application_name;
+      result.connection = std::make_unique<ReplayConnection>(std::string(uri.substr(7)), options.role, replay);
+    } catch (const std::exception& e) {
+      result.status = Status::kNoFs;
+      result.message = e.what();
+    }
+    return result;
+  }
   result.status = Status::kNoFs;
-  if (uri.starts_with("tcp://") || uri.starts_with("replay:") || uri == "win32") {
+  if (uri.starts_with("tcp://") || uri == "win32") {
     result.message = "transport '" + std::string(uri) + "' is not built into this spacs yet";
   } else {
     result.message = "unknown FSUIPC URI '" + std::string(uri) +

@@ -1,0 +1,233 @@
+#include "spacs/bridge/replay_transport.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <set>
+#include <stdexcept>
+
+#include "spacs/offsets/catalog.hpp"
+#include "spacs/offsets/codec.hpp"
+#include "spacs/offsets/raw_type.hpp"
+
+namespace spacs::bridge {
+namespace {
+
+using offsets::load_le;
+
+struct RecordView {
+  std::uint32_t id;
+  std::uint32_t offset;
+  std::uint32_t size;
+  std::size_t data_pos;  // payload (write data or reply space)
+};
+
+// The records of a valid batch (stops at the terminator or at anything odd).
+std::vector<RecordView> records_of(std::span<const std::byte> batch) {
+  std::vector<RecordView> out;
+  std::size_t pos = 0;
+  while (pos + 12 <= batch.size()) {
+    const auto id = load_le<std::uint32_t>(batch.data() + pos);
+    if (id == 0) break;
+    const std::size_t header = id == kWriteRecordId  ? kWriteHeaderBytes
+                               : id == kReadRecordId ? kReadHeaderBytes
+                               : id == kRead64RecordId ? kRead64HeaderBytes
+                                                       : 0;
+    if (header == 0) break;
+    const auto offset = load_le<std::uint32_t>(batch.data() + pos + 4);
+    const auto size = load_le<std::uint32_t>(batch.data() + pos + 8);
+    if (pos + header + size > batch.size()) break;
+    out.push_back({id, offset, size, pos + header});
+    pos += header + size;
+  }
+  return out;
+}
+
+bool is_read(std::uint32_t id) { return id == kReadRecordId || id == kRead64RecordId; }
+
+std::string describe_record(const RecordView& r) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%s 0x%04X (%u bytes)", is_read(r.id) ? "read" : "write",
+                r.offset, r.size);
+  return text;
+}
+
+std::string hex_bytes(const std::byte* p, std::uint32_t n) {
+  std::string out;
+  char b[4];
+  for (std::uint32_t i = 0; i < std::min<std::uint32_t>(n, 16); ++i) {
+    std::snprintf(b, sizeof b, "%02X", static_cast<unsigned>(p[i]));
+    out += b;
+  }
+  return n > 16 ? out + "..." : out;
+}
+
+}  // namespace
+
+ReplayConnection::ReplayConnection(const std::string& path, ClientRole role,
+                                   const ReplayOptions& options)
+    : uri_("replay:" + path) {
+  log::Reader reader(path);
+  header_ = reader.header();
+  if (header_.catalog_identity != offsets::catalog_identity()) {
+    throw std::runtime_error(path + ": recorded with a different offset catalog (identity " +
+                             std::to_string(header_.catalog_identity) + "); replay needs the same catalog");
+  }
+  std::set<std::pair<std::uint16_t, std::uint32_t>> impersonated;
+  bool chosen = false;
+  std::string chosen_name;
+  while (auto r = reader.next()) {
+    const auto key = std::make_pair(r->info.client_slot, r->info.client_pid);
+    if (r->info.type == log::RecordType::kClient) {
+      const std::string name(reinterpret_cast<const char*>(r->payload.data()), r->payload.size());
+      clients_.push_back(name);
+      const bool match = options.client_name.empty()
+                             ? (!chosen || name == chosen_name) && r->info.role == role
+                             : name == options.client_name;
+      if (match) {
+        impersonated.insert(key);
+        chosen = true;
+        chosen_name = name;
+      }
+      continue;
+    }
+    if (r->info.type == log::RecordType::kBatch && impersonated.count(key) != 0) {
+      batches_.push_back({r->info.frame, r->info.status != Status::kOk, std::move(r->payload)});
+    }
+  }
+  if (reader.state() == log::ReadState::kCorrupt) throw std::runtime_error(path + ": " + reader.problem());
+  if (!chosen) {
+    std::string known;
+    for (const std::string& n : clients_) known += (known.empty() ? "" : ", ") + n;
+    throw std::runtime_error(path + ": no recorded client " +
+                             (options.client_name.empty() ? std::string("with this role")
+                                                          : "named '" + options.client_name + "'") +
+                             " (recorded clients: " + (known.empty() ? "none" : known) + ")");
+  }
+  for (const auto& [name, tolerance] : options.tolerance_si) {
+    const offsets::OffsetEntry* e = offsets::find(name);
+    if (e == nullptr) throw std::runtime_error("unknown offset '" + name + "' in a replay tolerance");
+    tolerance_by_address_[e->address] = tolerance;
+  }
+  report_.recorded_batches = batches_.size();
+}
+
+void ReplayConnection::note_difference(std::uint32_t offset, std::string what) {
+  current_batch_differs_ = true;
+  if (report_.first_differences.size() >= kMaxReportedDifferences) return;
+  const RecordedBatch& b = batches_[next_ - 1];
+  report_.first_differences.push_back({next_ - 1, b.frame, offset, std::move(what)});
+}
+
+bool ReplayConnection::within_tolerance(std::uint32_t offset, const std::byte* recorded,
+                                        const std::byte* replayed, std::uint32_t size,
+                                        std::string& what) const {
+  if (std::memcmp(recorded, replayed, size) == 0) return true;
+  const offsets::OffsetEntry* e = offsets::find_by_address(static_cast<std::uint16_t>(offset));
+  if (e != nullptr && e->size == size && e->is_numeric()) {
+    const double a = offsets::decode(*e, recorded);
+    const double b = offsets::decode(*e, replayed);
+    const auto t = tolerance_by_address_.find(e->address);
+    const double tolerance = t == tolerance_by_address_.end() ? 0.0 : t->second;
+    if (tolerance > 0 && std::abs(a - b) <= tolerance) return true;
+    char text[160];
+    std::snprintf(text, sizeof text, "%s: recorded %.9g %s, replayed %.9g %s (tolerance %g)",
+                  std::string(e->name).c_str(), a, std::string(e->si_unit).c_str(), b,
+                  std::string(e->si_unit).c_str(), tolerance);
+    what = text;
+    return false;
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "0x%04X (%u bytes): recorded ", offset, size);
+  what = std::string(text) + hex_bytes(recorded, size) + ", replayed " + hex_bytes(replayed, size);
+  return false;
+}
+
+Status ReplayConnection::transact(std::span<std::byte> batch) noexcept {
+  if (next_ >= batches_.size()) {
+    report_.exhausted = true;
+    return Status::kSendMsg;
+  }
+  try {
+    const RecordedBatch& recorded = batches_[next_++];
+    ++report_.replayed_batches;
+    current_batch_differs_ = false;
+    const std::vector<RecordView> want = records_of(recorded.bytes);
+    const std::vector<RecordView> got = records_of(batch);
+    if (want.size() != got.size()) {
+      note_difference(0, "recorded " + std::to_string(want.size()) + " records, replayed " +
+                             std::to_string(got.size()));
+    }
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const RecordView& g = got[i];
+      const bool same_shape = i < want.size() && is_read(want[i].id) == is_read(g.id) &&
+                              want[i].offset == g.offset && want[i].size == g.size;
+      if (!same_shape) {
+        note_difference(g.offset, "record " + std::to_string(i) + ": recorded " +
+                                      (i < want.size() ? describe_record(want[i]) : std::string("nothing")) +
+                                      ", replayed " + describe_record(g));
+      }
+      if (is_read(g.id)) {
+        // Answer from the matching recorded read, wherever it sits in the batch.
+        const RecordView* source = same_shape ? &want[i] : nullptr;
+        for (std::size_t k = 0; source == nullptr && k < want.size(); ++k) {
+          if (is_read(want[k].id) && want[k].offset == g.offset && want[k].size == g.size) source = &want[k];
+        }
+        if (source != nullptr) {
+          std::memcpy(batch.data() + g.data_pos, recorded.bytes.data() + source->data_pos, g.size);
+        } else {
+          std::memset(batch.data() + g.data_pos, 0, g.size);
+        }
+      } else if (same_shape) {
+        std::string what;
+        if (!within_tolerance(g.offset, recorded.bytes.data() + want[i].data_pos,
+                              batch.data() + g.data_pos, g.size, what)) {
+          note_difference(g.offset, what);
+        }
+      }
+    }
+    if (current_batch_differs_) {
+      ++report_.differing_batches;
+    } else {
+      ++report_.matching_batches;
+    }
+    if (next_ == batches_.size()) report_.exhausted = true;
+    // A batch the host rejected then is rejected again.
+    return recorded.rejected ? Status::kData : Status::kOk;
+  } catch (...) {
+    return Status::kSendMsg;  // allocation failure while describing a difference
+  }
+}
+
+Status ReplayConnection::wait_doorbell(std::uint16_t address, std::uint32_t last_seen,
+                                       std::chrono::nanoseconds, std::uint32_t& now_value) noexcept {
+  if (doorbell_index(address) < 0) return Status::kData;
+  if (next_ >= batches_.size()) {
+    report_.exhausted = true;
+    return Status::kSendMsg;
+  }
+  // The frame the recorded client saw next is the frame its next batch was applied in.
+  const std::uint32_t frame = batches_[next_].frame;
+  now_value = frame != last_seen ? frame : last_seen + 1;
+  return Status::kOk;
+}
+
+std::string describe(const ReplayReport& report) {
+  std::string text;
+  if (report.reproduced()) {
+    return "reproduced: " + std::to_string(report.replayed_batches) + " of " +
+           std::to_string(report.recorded_batches) + " recorded batches identical";
+  }
+  text = "differs: " + std::to_string(report.differing_batches) + " of " +
+         std::to_string(report.replayed_batches) + " replayed batches differ";
+  if (report.replayed_batches != report.recorded_batches) {
+    text += "; the recording has " + std::to_string(report.recorded_batches) + " batches";
+  }
+  for (const ReplayDifference& d : report.first_differences) {
+    text += "\n  batch " + std::to_string(d.batch_index) + " (frame " + std::to_string(d.frame) +
+            "): " + d.what;
+  }
+  return text;
+}
+
+}  // namespace spacs::bridge
