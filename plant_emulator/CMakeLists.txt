@@ -1,0 +1,37 @@
+# plant_emulator/: the aircraft model library (spacs::plant: data files,
+# atmosphere, aerodynamics, propulsion, actuators, rigid body, trim), the sim
+# loop library (spacs::plant_sim: scenario, disturbances, sensors, offsets
+# I/O) and the spacs-plant program. DESIGN.md: the controller links
+# spacs::plant as its design model and never the sim loop.
+
+add_library(spacs_plant
+  src/actuator_names.cpp
+  src/aircraft_loader.cpp
+  src/aircraft_model.cpp
+  src/appendix_aero.cpp
+  src/atmosphere.cpp
+  src/data_paths.cpp
+  src/engines.cpp
+  src/f16_aero.cpp
+  src/json_reader.cpp
+  src/rigid_body.cpp
+  src/trim.cpp
+  src/wind_axes.cpp)
+add_library(spacs::plant ALIAS spacs_plant)
+set_target_properties(spacs_plant PROPERTIES EXPORT_NAME plant OUTPUT_NAME spacs_plant)
+target_include_directories(spacs_plant PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# nlohmann_json is header-only and private to the loaders: BUILD_INTERFACE
+# keeps it out of the installed package's link interface.
+target_link_libraries(spacs_plant
+  PUBLIC spacs::offsets Eigen3::Eigen
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_compile_features(spacs_plant PUBLIC cxx_std_20)
+target_compile_definitions(spacs_plant PRIVATE SPACS_SOURCE_DIR="${SPACS_SOURCE_DATA_DIR}")
+spacs_target_warnings(spacs_plant)
+
+install(TARGETS spacs_plant EXPORT spacsTargets)
+install(DIRECTORY include/spacs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The installed package's spacs::plant needs Eigen; spacsConfig.cmake includes this file.
+install(FILES spacsPlantDeps.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spacs)
