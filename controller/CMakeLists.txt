@@ -1,0 +1,32 @@
+# controller/: the paper's guidance and control laws (pure libraries), the
+# identification (TLSE, RLS), metrics, scenarios, the real-time loop and the
+# spacs-controller program. DESIGN.md: depends on offsets/, bridge/ (client
+# API) and the aircraft model library spacs::plant as its NDI design model,
+# never on the plant's sim loop (spacs::plant_sim).
+
+add_library(spacs_controller
+  src/types.cpp
+  src/design_model.cpp
+  src/rbf.cpp
+  src/rls.cpp
+  src/ndi.cpp
+  src/symmetric_ndi.cpp
+  src/asymmetric_ndi.cpp
+  src/practical_ndi.cpp
+  src/pid_law.cpp
+  src/soft_switch.cpp
+  src/reference.cpp
+  src/metrics.cpp)
+add_library(spacs::controller ALIAS spacs_controller)
+set_target_properties(spacs_controller PROPERTIES EXPORT_NAME controller OUTPUT_NAME spacs_controller)
+target_include_directories(spacs_controller PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(spacs_controller
+  PUBLIC spacs::plant spacs::bridge spacs::offsets Eigen3::Eigen
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:spdlog::spdlog>)
+target_compile_features(spacs_controller PUBLIC cxx_std_20)
+spacs_target_warnings(spacs_controller)
+
+install(TARGETS spacs_controller EXPORT spacsTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
