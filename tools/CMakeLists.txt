@@ -3,7 +3,10 @@ add_executable(spacs
   cli/main.cpp
   cli/offsets_command.cpp
   cli/demo_command.cpp
-  cli/child_process.cpp)
+  cli/child_process.cpp
+  cli/log_command.cpp
+  cli/log_decoding.cpp
+  cli/log_diff_command.cpp)
 target_include_directories(spacs PRIVATE cli)
 target_link_libraries(spacs PRIVATE spacs::bridge CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog)

@@ -34,12 +34,6 @@ BridgeDaemon::BridgeDaemon(const DaemonOptions& options) : options_(options) {
     try {
       recorder_ = std::make_unique<Recorder>(
           seg.ring, true, options_.record_path, options_.record_metadata,
-          [&seg](std::uint16_t slot, std::uint32_t pid) {
-            if (slot >= seg.clients.size()) return std::string("(no slot)");
-            const ClientSlot& c = seg.clients[slot];
-            // The slot may have been reused since; the name is right while its pid matches.
-            return c.pid == pid ? std::string(c.name.data()) : std::string();
-          },
           [&seg] {
             if (shm::lock_space(seg) == Status::kOk) shm::unlock_space(seg);
           });
@@ -104,7 +98,13 @@ void BridgeDaemon::serve_requests() {
       }
       const std::uint32_t bytes = std::min<std::uint32_t>(slot.request_bytes, kMappingBytes);
       std::span<std::byte> batch(seg.service[i].bytes.data(), bytes);
-      const BatchOrigin origin{static_cast<std::uint16_t>(i), slot.pid, static_cast<ClientRole>(slot.role)};
+      // Serviced batches: the daemon applies and announces on the slot's behalf.
+      if (announced_pid_[i] != slot.pid) {
+        announced_pid_[i] = slot.pid;
+        announced_epoch_[i] = 0;
+      }
+      const BatchOrigin origin{static_cast<std::uint16_t>(i), slot.pid, static_cast<ClientRole>(slot.role),
+                               std::string_view(slot.name.data()), &announced_epoch_[i]};
       const Status status = shm::apply_locked(seg, batch, origin);
       slot.reply_status = static_cast<std::uint32_t>(status);
       atomic(slot.request_state).store(static_cast<std::uint32_t>(RequestState::kAnswered),

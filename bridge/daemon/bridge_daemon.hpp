@@ -7,6 +7,7 @@
 // a local client does not involve it at all.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -65,6 +66,9 @@ class BridgeDaemon {
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> serviced_{0};
   std::thread service_thread_;
+  // Per slot, for serviced batches: whose name was announced to which recording.
+  std::array<std::uint32_t, shm::kMaxClients> announced_pid_{};
+  std::array<std::uint32_t, shm::kMaxClients> announced_epoch_{};
 };
 
 }  // namespace spacs::bridge

@@ -90,6 +90,25 @@ BatchCheck check_batch(std::span<const std::byte> buffer) {
   }
 }
 
+std::vector<RecordRef> list_records(std::span<const std::byte> batch) {
+  std::vector<RecordRef> out;
+  std::size_t pos = 0;
+  while (pos + kTerminatorBytes <= batch.size()) {
+    const auto id = load_le<std::uint32_t>(batch.data() + pos);
+    const std::size_t header = id == kWriteRecordId    ? kWriteHeaderBytes
+                               : id == kReadRecordId   ? kReadHeaderBytes
+                               : id == kRead64RecordId ? kRead64HeaderBytes
+                                                       : 0;
+    if (header == 0 || pos + header > batch.size()) break;
+    const auto offset = load_le<std::uint32_t>(batch.data() + pos + 4);
+    const auto size = load_le<std::uint32_t>(batch.data() + pos + 8);
+    if (std::uint64_t{pos} + header + size > batch.size()) break;
+    out.push_back({id, offset, size, pos + header});
+    pos += header + size;
+  }
+  return out;
+}
+
 BatchWriter::BatchWriter(std::span<std::byte> storage) : storage_(storage) {}
 
 Status BatchWriter::reserve(std::size_t header_bytes, std::uint32_t payload_bytes) {

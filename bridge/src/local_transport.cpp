@@ -12,9 +12,9 @@ namespace {
 class LocalConnection final : public Connection {
  public:
   LocalConnection(std::shared_ptr<LocalHost> host, const ConnectOptions& options, std::string uri)
-      : host_(std::move(host)), policy_(options.handoff), uri_(std::move(uri)) {
-    origin_ = {host_->note_connected(options.application_name),
-               static_cast<std::uint32_t>(::getpid()), options.role};
+      : host_(std::move(host)), name_(options.application_name), policy_(options.handoff), uri_(std::move(uri)) {
+    origin_ = {host_->note_connected(),
+               static_cast<std::uint32_t>(::getpid()), options.role, name_, &announced_epoch_};
   }
 
   Status transact(std::span<std::byte> batch) noexcept override {
@@ -30,6 +30,8 @@ class LocalConnection final : public Connection {
 
  private:
   std::shared_ptr<LocalHost> host_;
+  std::string name_;
+  std::uint32_t announced_epoch_ = 0;
   BatchOrigin origin_;
   HandoffPolicy policy_;
   std::string uri_;
@@ -88,26 +90,17 @@ Status LocalHost::wait_doorbell(std::uint16_t address, std::uint32_t last_seen,
   return r == WaitResult::kChanged ? Status::kOk : Status::kTimeout;
 }
 
-std::uint16_t LocalHost::note_connected(const std::string& application_name) {
-  {
-    std::lock_guard lock(mutex_);
-    note_application_connected(*space_);
-  }
-  std::lock_guard names_lock(names_mutex_);
-  names_.push_back(application_name);
-  return static_cast<std::uint16_t>(names_.size() - 1);
+std::uint16_t LocalHost::note_connected() {
+  std::lock_guard lock(mutex_);
+  note_application_connected(*space_);
+  return next_slot_++;
 }
 
 void LocalHost::start_recording(const std::string& path, const std::string& metadata_json) {
   if (recorder_) throw std::runtime_error("this in-process host is already recording to " + recorder_->path());
   if (!ring_) ring_ = std::make_unique<RecordRing>();
-  recorder_ = std::make_unique<Recorder>(
-      *ring_, false, path, metadata_json,
-      [this](std::uint16_t slot, std::uint32_t) {
-        std::lock_guard lock(names_mutex_);
-        return slot < names_.size() ? names_[slot] : std::string();
-      },
-      [this] { std::lock_guard lock(mutex_); });
+  recorder_ = std::make_unique<Recorder>(*ring_, false, path, metadata_json,
+                                         [this] { std::lock_guard lock(mutex_); });
 }
 
 RecordingStatistics LocalHost::stop_recording() {

@@ -42,9 +42,12 @@ bool ring_append(RecordRing& ring, const BatchOrigin& origin, std::uint32_t fram
                  bool process_shared) noexcept {
   const std::uint64_t entry = round8(sizeof(RingEntryHeader) + batch.size());
   const std::uint64_t gap_entry = round8(sizeof(RingEntryHeader) + 8);
+  const std::size_t name_bytes = std::min<std::size_t>(origin.name.size(), 64);
+  const bool announce = origin.announced_epoch != nullptr && *origin.announced_epoch != ring.epoch;
+  const std::uint64_t client_entry = announce ? round8(sizeof(RingEntryHeader) + name_bytes) : 0;
   const std::uint64_t write = ring.write_pos;  // only producers (under the lock) write it
   const std::uint64_t pending = ring.pending_gap;
-  const std::uint64_t need = entry + (pending != 0 ? gap_entry : 0);
+  const std::uint64_t need = entry + client_entry + (pending != 0 ? gap_entry : 0);
 
   auto free_bytes = [&] { return kRecordRingBytes - (write - atomic(ring.read_pos).load(std::memory_order_acquire)); };
   if (free_bytes() < need) {
@@ -81,6 +84,15 @@ bool ring_append(RecordRing& ring, const BatchOrigin& origin, std::uint32_t fram
     copy_in(ring, pos + sizeof h, &pending, 8);
     pos += gap_entry;
     ring.pending_gap = 0;
+  }
+  if (announce) {
+    h.entry_bytes = static_cast<std::uint32_t>(client_entry);
+    h.payload_bytes = static_cast<std::uint32_t>(name_bytes);
+    h.type = kRingClient;
+    copy_in(ring, pos, &h, sizeof h);
+    copy_in(ring, pos + sizeof h, origin.name.data(), name_bytes);
+    pos += client_entry;
+    *origin.announced_epoch = ring.epoch;
   }
   h.entry_bytes = static_cast<std::uint32_t>(entry);
   h.payload_bytes = static_cast<std::uint32_t>(batch.size());

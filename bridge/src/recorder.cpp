@@ -21,11 +21,10 @@ std::int64_t unix_now_ns() {
 }  // namespace
 
 Recorder::Recorder(RecordRing& ring, bool process_shared, const std::string& path,
-                   const std::string& metadata_json, NameLookup names, Quiesce quiesce)
+                   const std::string& metadata_json, Quiesce quiesce)
     : ring_(ring),
       process_shared_(process_shared),
       path_(path),
-      names_(std::move(names)),
       quiesce_(std::move(quiesce)),
       start_ns_(monotonic_ns()) {
   log::Header header;
@@ -36,6 +35,8 @@ Recorder::Recorder(RecordRing& ring, bool process_shared, const std::string& pat
   // Start from an empty ring: anything left from an earlier recording is not ours.
   std::atomic_ref<std::uint64_t>(ring_.read_pos)
       .store(std::atomic_ref<std::uint64_t>(ring_.write_pos).load(std::memory_order_acquire));
+  // A new epoch makes every producer announce its name before its next batch.
+  std::atomic_ref<std::uint32_t>(ring_.epoch).fetch_add(1, std::memory_order_relaxed);
   std::atomic_ref<std::uint32_t>(ring_.enabled).store(1, std::memory_order_release);
   thread_ = std::thread([this] { run(); });
 }
@@ -68,14 +69,11 @@ void Recorder::drain() {
           records_.fetch_add(1, std::memory_order_relaxed);
           return;
         }
-        const auto key = std::make_pair(h.client_slot, h.client_pid);
-        if (!clients_seen_[key]) {
-          clients_seen_[key] = true;
-          const std::string name = names_ ? names_(h.client_slot, h.client_pid) : std::string();
-          log::RecordInfo client = info;
-          client.type = log::RecordType::kClient;
-          writer_->append(client, std::as_bytes(std::span(name.data(), name.size())));
+        if (h.type == kRingClient) {
+          info.type = log::RecordType::kClient;
+          writer_->append(info, payload);
           records_.fetch_add(1, std::memory_order_relaxed);
+          return;
         }
         info.type = log::RecordType::kBatch;
         info.status = static_cast<Status>(h.status);

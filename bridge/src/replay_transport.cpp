@@ -15,39 +15,9 @@ namespace {
 
 using offsets::load_le;
 
-struct RecordView {
-  std::uint32_t id;
-  std::uint32_t offset;
-  std::uint32_t size;
-  std::size_t data_pos;  // payload (write data or reply space)
-};
-
-// The records of a valid batch (stops at the terminator or at anything odd).
-std::vector<RecordView> records_of(std::span<const std::byte> batch) {
-  std::vector<RecordView> out;
-  std::size_t pos = 0;
-  while (pos + 12 <= batch.size()) {
-    const auto id = load_le<std::uint32_t>(batch.data() + pos);
-    if (id == 0) break;
-    const std::size_t header = id == kWriteRecordId  ? kWriteHeaderBytes
-                               : id == kReadRecordId ? kReadHeaderBytes
-                               : id == kRead64RecordId ? kRead64HeaderBytes
-                                                       : 0;
-    if (header == 0) break;
-    const auto offset = load_le<std::uint32_t>(batch.data() + pos + 4);
-    const auto size = load_le<std::uint32_t>(batch.data() + pos + 8);
-    if (pos + header + size > batch.size()) break;
-    out.push_back({id, offset, size, pos + header});
-    pos += header + size;
-  }
-  return out;
-}
-
-bool is_read(std::uint32_t id) { return id == kReadRecordId || id == kRead64RecordId; }
-
-std::string describe_record(const RecordView& r) {
+std::string describe_record(const RecordRef& r) {
   char text[64];
-  std::snprintf(text, sizeof text, "%s 0x%04X (%u bytes)", is_read(r.id) ? "read" : "write",
+  std::snprintf(text, sizeof text, "%s 0x%04X (%u bytes)", r.is_read() ? "read" : "write",
                 r.offset, r.size);
   return text;
 }
@@ -152,26 +122,26 @@ Status ReplayConnection::transact(std::span<std::byte> batch) noexcept {
     const RecordedBatch& recorded = batches_[next_++];
     ++report_.replayed_batches;
     current_batch_differs_ = false;
-    const std::vector<RecordView> want = records_of(recorded.bytes);
-    const std::vector<RecordView> got = records_of(batch);
+    const std::vector<RecordRef> want = list_records(recorded.bytes);
+    const std::vector<RecordRef> got = list_records(batch);
     if (want.size() != got.size()) {
       note_difference(0, "recorded " + std::to_string(want.size()) + " records, replayed " +
                              std::to_string(got.size()));
     }
     for (std::size_t i = 0; i < got.size(); ++i) {
-      const RecordView& g = got[i];
-      const bool same_shape = i < want.size() && is_read(want[i].id) == is_read(g.id) &&
+      const RecordRef& g = got[i];
+      const bool same_shape = i < want.size() && want[i].is_read() == g.is_read() &&
                               want[i].offset == g.offset && want[i].size == g.size;
       if (!same_shape) {
         note_difference(g.offset, "record " + std::to_string(i) + ": recorded " +
                                       (i < want.size() ? describe_record(want[i]) : std::string("nothing")) +
                                       ", replayed " + describe_record(g));
       }
-      if (is_read(g.id)) {
+      if (g.is_read()) {
         // Answer from the matching recorded read, wherever it sits in the batch.
-        const RecordView* source = same_shape ? &want[i] : nullptr;
+        const RecordRef* source = same_shape ? &want[i] : nullptr;
         for (std::size_t k = 0; source == nullptr && k < want.size(); ++k) {
-          if (is_read(want[k].id) && want[k].offset == g.offset && want[k].size == g.size) source = &want[k];
+          if (want[k].is_read() && want[k].offset == g.offset && want[k].size == g.size) source = &want[k];
         }
         if (source != nullptr) {
           std::memcpy(batch.data() + g.data_pos, recorded.bytes.data() + source->data_pos, g.size);

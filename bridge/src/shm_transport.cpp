@@ -98,6 +98,7 @@ class ShmConnection final : public Connection {
     mapping_ = std::move(mapping);
     segment_ = &mapping_->segment();
     generation_ = segment_->header.generation;
+    announced_epoch_ = 0;
     claim_slot();
     if (shm::lock_space(*segment_) == Status::kOk) {
       note_application_connected(segment_->space);
@@ -121,12 +122,13 @@ class ShmConnection final : public Connection {
                   std::min(options_.application_name.size(), slot.name.size() - 1));
       atomic(slot.request_state).store(static_cast<std::uint32_t>(RequestState::kIdle));
       slot_ = &slot;
-      origin_ = {static_cast<std::uint16_t>(&slot - segment_->clients.data()), pid, options_.role};
+      origin_ = {static_cast<std::uint16_t>(&slot - segment_->clients.data()), pid, options_.role,
+                 options_.application_name, &announced_epoch_};
       return;
     }
     // All slots taken: local mode still works; serviced mode cannot.
     slot_ = nullptr;
-    origin_ = {kNoSlot, pid, options_.role};
+    origin_ = {kNoSlot, pid, options_.role, options_.application_name, &announced_epoch_};
   }
 
   void release_slot() {
@@ -197,6 +199,7 @@ class ShmConnection final : public Connection {
   Segment* segment_ = nullptr;
   ClientSlot* slot_ = nullptr;
   BatchOrigin origin_;
+  std::uint32_t announced_epoch_ = 0;  // the recording this connection announced itself to
   std::uint64_t generation_ = 0;
   std::int64_t last_reattach_ns_ = 0;
 };

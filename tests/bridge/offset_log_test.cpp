@@ -178,6 +178,8 @@ TEST(ClearClientPointersTest, ZeroesOnlyPdest) {
   }
 }
 
+const BatchOrigin kOrigin{1, 2, ClientRole::kClient, "unit", nullptr};
+
 TEST(RecordRingTest, KeepsOrderAcrossTheWrapAndReportsGaps) {
   auto ring = std::make_unique<RecordRing>();
   std::vector<std::byte> scratch;
@@ -200,7 +202,7 @@ TEST(RecordRingTest, KeepsOrderAcrossTheWrapAndReportsGaps) {
   for (int pass = 0; pass < 6; ++pass) {
     for (int i = 0; i < 280; ++i, ++frame) {
       batch[0] = static_cast<std::byte>(frame & 0xFF);
-      ASSERT_TRUE(ring_append(*ring, {1, 2, ClientRole::kClient}, frame, 0, Status::kOk, batch, false));
+      ASSERT_TRUE(ring_append(*ring, kOrigin, frame, 0, Status::kOk, batch, false));
     }
     ring_drain(*ring, sink, false, scratch);
   }
@@ -211,14 +213,14 @@ TEST(RecordRingTest, KeepsOrderAcrossTheWrapAndReportsGaps) {
   std::uint32_t appended = 0, dropped = 0;
   for (int i = 0; i < 600; ++i, ++frame) {
     batch[0] = static_cast<std::byte>(frame & 0xFF);
-    (ring_append(*ring, {1, 2, ClientRole::kClient}, frame, 0, Status::kOk, batch, false) ? appended : dropped)++;
+    (ring_append(*ring, kOrigin, frame, 0, Status::kOk, batch, false) ? appended : dropped)++;
   }
   EXPECT_GT(dropped, 0u);
   EXPECT_EQ(ring->dropped, dropped);
   frames.clear();
   ring_drain(*ring, sink, false, scratch);
   batch[0] = static_cast<std::byte>(frame & 0xFF);
-  ASSERT_TRUE(ring_append(*ring, {1, 2, ClientRole::kClient}, frame, 0, Status::kOk, batch, false));
+  ASSERT_TRUE(ring_append(*ring, kOrigin, frame, 0, Status::kOk, batch, false));
   ring_drain(*ring, sink, false, scratch);
   EXPECT_EQ(frames.size(), appended + 1);
   EXPECT_EQ(gap_total, dropped) << "every dropped batch must be reported in a gap entry";

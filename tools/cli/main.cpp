@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   spacs::tools::Action action;
   spacs::tools::add_offsets_command(app, action);
   spacs::tools::add_demo_command(app, action);
+  spacs::tools::add_log_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "spacs/bridge/status.hpp"
 
@@ -70,6 +71,19 @@ std::string describe(const BatchCheck& check);
 
 // Walks the records in `buffer` and checks every rule above.
 BatchCheck check_batch(std::span<const std::byte> buffer);
+
+// One record of a batch, as found by list_records.
+struct RecordRef {
+  std::uint32_t id;
+  std::uint32_t offset;
+  std::uint32_t size;
+  std::size_t data_pos;  // where its write data or reply space starts in the batch
+  bool is_read() const { return id == kReadRecordId || id == kRead64RecordId; }
+};
+
+// The records of a batch in buffer order, up to the terminator or the first
+// record that is malformed (for logs and replay; hosts use check_batch).
+std::vector<RecordRef> list_records(std::span<const std::byte> batch);
 
 // How a READ record is encoded.
 enum class ReadFormat : std::uint8_t {

@@ -31,8 +31,8 @@ class LocalHost {
   Status wait_doorbell(std::uint16_t address, std::uint32_t last_seen,
                        std::chrono::nanoseconds timeout, const HandoffPolicy& policy,
                        std::uint32_t& now_value) noexcept;
-  // Registers a connection: its slot number in recordings and its name.
-  std::uint16_t note_connected(const std::string& application_name);
+  // Registers a connection and returns its slot number in recordings.
+  std::uint16_t note_connected();
 
   // Records every batch into an offset log, as spacs-bridge --record does
   // (in-process runs). Throws std::runtime_error when the log cannot be created.
@@ -46,8 +46,7 @@ class LocalHost {
   std::mutex mutex_;
   std::unique_ptr<OffsetSpace> space_;
   std::array<std::uint32_t, kDoorbellAddresses.size()> doorbell_waiters_{};
-  std::mutex names_mutex_;  // apart from mutex_: the recorder looks names up while producers hold mutex_
-  std::vector<std::string> names_;  // by slot
+  std::uint16_t next_slot_ = 0;
   std::unique_ptr<RecordRing> ring_;
   std::unique_ptr<Recorder> recorder_;
 };

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -30,6 +31,7 @@ inline constexpr std::int64_t kRecordWaitNs = 2'000'000;
 
 // The entry types match log::RecordType.
 inline constexpr std::uint16_t kRingBatch = 1;
+inline constexpr std::uint16_t kRingClient = 2;
 inline constexpr std::uint16_t kRingGap = 3;
 
 struct RingEntryHeader {
@@ -48,7 +50,7 @@ static_assert(sizeof(RingEntryHeader) == 40);
 
 struct alignas(64) RecordRing {
   std::uint32_t enabled;  // set by the recorder; producers skip the copy when 0
-  std::uint32_t reserved0;
+  std::uint32_t epoch;    // bumped by each recorder start: producers announce themselves anew
   alignas(64) std::uint64_t write_pos;  // bytes ever written (producer)
   std::uint64_t dropped;                // batches never recorded
   std::uint64_t pending_gap;            // dropped since the last recorded entry
@@ -61,11 +63,15 @@ struct alignas(64) RecordRing {
 };
 static_assert(std::is_trivially_copyable_v<RecordRing>);
 
-// Who applied a batch.
+// Who applied a batch. A producer announces its name with a client entry
+// before its first batch of each recording; `announced_epoch` (the
+// producer's own, may be null) remembers for which recording it did.
 struct BatchOrigin {
   std::uint16_t slot = 0;
   std::uint32_t pid = 0;
   ClientRole role = ClientRole::kClient;
+  std::string_view name;
+  std::uint32_t* announced_epoch = nullptr;
 };
 
 // Copies an applied batch into the ring (call with the space lock held).

@@ -6,7 +6,6 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -26,15 +25,13 @@ struct RecordingStatistics {
 
 class Recorder {
  public:
-  // The application name of the client in a slot (for the log's kClient records).
-  using NameLookup = std::function<std::string(std::uint16_t slot, std::uint32_t pid)>;
   // Makes every producer pass through the space lock once (locks and unlocks it),
   // so that no append is still in flight when recording stops.
   using Quiesce = std::function<void()>;
 
   // Opens the log (throws std::runtime_error naming the path) and enables the ring.
   Recorder(RecordRing& ring, bool process_shared, const std::string& path,
-           const std::string& metadata_json, NameLookup names, Quiesce quiesce);
+           const std::string& metadata_json, Quiesce quiesce);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -51,11 +48,9 @@ class Recorder {
   RecordRing& ring_;
   bool process_shared_;
   std::string path_;
-  NameLookup names_;
   Quiesce quiesce_;
   std::unique_ptr<log::Writer> writer_;
   std::int64_t start_ns_;
-  std::map<std::pair<std::uint16_t, std::uint32_t>, bool> clients_seen_;
   std::vector<std::byte> scratch_;
   std::vector<std::byte> batch_copy_;
   std::atomic<bool> stopping_{false};
