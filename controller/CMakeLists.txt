@@ -16,7 +16,10 @@ add_library(spacs_controller
   src/pid_law.cpp
   src/soft_switch.cpp
   src/reference.cpp
-  src/metrics.cpp)
+  src/metrics.cpp
+  src/scenario.cpp
+  src/session.cpp
+  src/rt_loop.cpp)
 add_library(spacs::controller ALIAS spacs_controller)
 set_target_properties(spacs_controller PROPERTIES EXPORT_NAME controller OUTPUT_NAME spacs_controller)
 target_include_directories(spacs_controller PUBLIC
@@ -26,7 +29,13 @@ target_link_libraries(spacs_controller
   PUBLIC spacs::plant spacs::bridge spacs::offsets Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:spdlog::spdlog>)
 target_compile_features(spacs_controller PUBLIC cxx_std_20)
+target_compile_definitions(spacs_controller PRIVATE SPACS_SOURCE_DIR="${SPACS_SOURCE_DATA_DIR}")
 spacs_target_warnings(spacs_controller)
 
 install(TARGETS spacs_controller EXPORT spacsTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+add_executable(spacs-controller app/main.cpp)
+target_link_libraries(spacs-controller PRIVATE spacs::controller spdlog::spdlog CLI11::CLI11)
+spacs_target_warnings(spacs-controller)
+install(TARGETS spacs-controller RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -124,17 +124,28 @@ void SymmetricNdi::guidance(const SensedState& x, const Reference& ref, double d
   if (!guidance_primed_) {
     theta_d_ = x.euler_rad(1);
     psi_d_ = x.euler_rad(2);
+    psi_0_ = psi_d_;
+    phi_d_ = x.euler_rad(0);
     guidance_primed_ = true;
   }
-  theta_d_ = std::clamp(theta_d_ + theta_rate * dt_s, -g.max_pitch_rad, g.max_pitch_rad);
-  psi_d_ = wrap_pi(psi_d_ + psi_rate * dt_s);
+  // Integrate the commanded rates within the guidance limits; a limited
+  // channel stops moving (its rate is zero), so the bank rule levels the wings.
+  double theta_rate_applied = theta_rate;
+  const double theta_next = theta_d_ + theta_rate * dt_s;
+  if (std::abs(theta_next) > g.max_pitch_rad) theta_rate_applied = 0.0;
+  else theta_d_ = theta_next;
+  double psi_rate_applied = psi_rate;
+  const double psi_next = psi_d_ + psi_rate * dt_s;
+  if (std::abs(wrap_pi(psi_next - psi_0_)) > g.max_heading_change_rad) psi_rate_applied = 0.0;
+  else psi_d_ = wrap_pi(psi_next);
   const double vxy = std::hypot(v(0), v(1));
-  const double phi_d =
-      std::clamp(g.k_phi * std::atan(psi_rate * vxy / model_.gravity_mps2()), -g.max_bank_rad, g.max_bank_rad);
-  const Eigen::Vector3d bank(phi_d, 0.0, 0.0);
-  const Eigen::Vector3d& bank_rate = bank_dot_.step(bank, dt_s, 0.1);
-  att_d = Eigen::Vector3d(phi_d, theta_d_, psi_d_);
-  att_rate_d = Eigen::Vector3d(bank_rate(0), theta_rate, psi_rate);
+  const double phi_rule = std::clamp(g.k_phi * std::atan(psi_rate_applied * vxy / model_.gravity_mps2()),
+                                     -g.max_bank_rad, g.max_bank_rad);
+  phi_d_ += dt_s / (g.bank_filter_s + dt_s) * (phi_rule - phi_d_);
+  const Eigen::Vector3d bank(phi_d_, 0.0, 0.0);
+  const Eigen::Vector3d& bank_rate = bank_dot_.step(bank, dt_s, 0.05);
+  att_d = Eigen::Vector3d(phi_d_, theta_d_, psi_d_);
+  att_rate_d = Eigen::Vector3d(bank_rate(0), theta_rate_applied, psi_rate_applied);
 }
 
 void SymmetricNdi::step(const StepInputs& in, StepOutputs& out) noexcept {

@@ -36,6 +36,10 @@ struct PathGuidanceSettings {
   double k_phi = 1.0;          // K_phi of the bank rule
   double max_bank_rad = 1.4;
   double max_pitch_rad = 1.2;
+  // |psi_d - psi_0| limit: the paper's "terminal values" (90, 40, 30 deg) read
+  // as the limits of the guidance outputs phi_d, theta_d, psi_d.
+  double max_heading_change_rad = 3.14159265358979;
+  double bank_filter_s = 0.3;  // smooths the bank rule's output (its derivative feeds C2)
 };
 
 struct SymmetricNdiSettings {
@@ -77,7 +81,7 @@ class SymmetricNdi final : public Strategy {
   double last_throttle_ = 0.0;
   FilteredDerivative3 rate_cmd_dot_;
   FilteredDerivative3 bank_dot_;
-  double theta_d_ = 0.0, psi_d_ = 0.0;
+  double theta_d_ = 0.0, psi_d_ = 0.0, psi_0_ = 0.0, phi_d_ = 0.0;
   bool guidance_primed_ = false;
 };
 

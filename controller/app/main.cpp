@@ -1,0 +1,125 @@
+// spacs-controller: the paper's autopilot as an FSUIPC client (INTERFACES.md).
+//   spacs-controller --scenario NAME|FILE [--fsuipc URI] [--lockstep]
+//                    [--strategy NAME] [--seed N] [--metrics FILE] [--telemetry FILE]
+// Exit codes: 0 the run completed (the metrics say whether its bounds were
+// met), 2 bad usage or input, 3 a peer died or went stale (the message names it).
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "spacs/bridge/connection.hpp"
+#include "spacs/control/rt_loop.hpp"
+#include "spacs/control/session.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace spacs;
+  spdlog::set_default_logger(spdlog::stderr_color_mt("spacs-controller"));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  CLI::App app{"spacs-controller: adaptive NDI autopilot (paper sections 3-5) as an FSUIPC client"};
+  std::string scenario_name, uri = bridge::default_uri(), strategy, metrics_file, telemetry_file;
+  bool lockstep = false;
+  std::uint64_t seed = 0;
+  int telemetry_every = 1;
+  double period_ms = 1.0;
+  app.add_option("--scenario", scenario_name, "scenario name (controller/scenarios/NAME.json) or file")->required();
+  app.add_option("--fsuipc", uri, "FSUIPC host URI (shm://NAME, local, ...); default $SPACS_FSUIPC or shm://default");
+  app.add_flag("--lockstep", lockstep, "hand off frame by frame with the plant (0x66D8/0x66DC doorbells)");
+  auto* strategy_opt = app.add_option("--strategy", strategy,
+                                      "symmetric-adaptive, asymmetric-adaptive, practical-adaptive, ndi, pid or switching");
+  auto* seed_opt = app.add_option("--seed", seed, "seed recorded in the metrics (the plant draws with it)");
+  app.add_option("--metrics", metrics_file, "write metrics.json here");
+  app.add_option("--telemetry", telemetry_file, "write a per-step CSV of state, references, commands and errors");
+  app.add_option("--telemetry-every", telemetry_every, "write every Nth step to the telemetry CSV")->check(CLI::PositiveNumber);
+  app.add_option("--period-ms", period_ms, "realtime loop period (ms)")->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  (void)strategy_opt;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  control::ControllerScenario scenario;
+  control::SessionOptions options;
+  try {
+    scenario = control::load_scenario(scenario_name);
+    if (!strategy.empty()) {
+      bool known = strategy == "switching";
+      for (const char* n : control::kStrategyNames) known = known || strategy == n;
+      if (!known) throw std::runtime_error("--strategy: unknown strategy \"" + strategy + "\"");
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  options.strategy = strategy;
+  if (seed_opt->count() > 0) options.seed = seed;
+  options.lockstep = lockstep;
+  options.telemetry_file = telemetry_file;
+  options.telemetry_every = telemetry_every;
+  options.realtime_period_s = period_ms * 1e-3;
+
+  bridge::ConnectOptions co;
+  co.application_name = "spacs-controller";
+  auto opened = bridge::FsuipcClient::open(uri, co);
+  if (!opened.client) {
+    spdlog::error("cannot connect to the FSUIPC host {}: {} ({})", uri, opened.message,
+                  bridge::status_name(opened.status));
+    return 3;
+  }
+  std::unique_ptr<control::ControllerSession> session;
+  try {
+    session = std::make_unique<control::ControllerSession>(scenario, options, *opened.client);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+
+  if (lockstep) {
+    while (!session->done() && !g_stop) {
+      session->wait_for_frame(std::chrono::milliseconds(100));
+    }
+  } else {
+    control::RtLoopOptions ro;
+    ro.period_s = options.realtime_period_s;
+    control::RtLoop loop(ro);
+    const control::RtLoopStats st = loop.run([&](std::uint64_t overruns) {
+      if (overruns) session->note_overruns(overruns);
+      session->tick();
+      return !session->done() && !g_stop;
+    });
+    if (!st.note.empty()) spdlog::warn("real-time loop: {}", st.note);
+    spdlog::info("real-time loop: {} ticks, {} overruns, max lateness {:.1f} us, SCHED_FIFO {}, mlockall {}", st.ticks,
+                 st.overruns, st.max_lateness_us, st.fifo_granted ? "yes" : "no", st.memory_locked ? "yes" : "no");
+  }
+
+  const control::MetricsResult m = session->finish();
+  const std::string json = control::metrics_json(m);
+  if (!metrics_file.empty()) {
+    std::ofstream out(metrics_file);
+    out << json << "\n";
+    if (!out) {
+      spdlog::error("{}: cannot write the metrics", metrics_file);
+      return 2;
+    }
+  }
+  std::cerr << control::metrics_table({m});
+  if (session->failed()) {
+    spdlog::error("{}", session->failure());
+    return 3;
+  }
+  if (g_stop) spdlog::warn("stopped by a signal at t={:.3f} s", session->sim_time_s());
+  spdlog::info("run complete: {} steps, bounds {}", session->steps(), m.passed ? "met" : "NOT met");
+  return 0;
+}

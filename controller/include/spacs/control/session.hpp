@@ -1,0 +1,144 @@
+// ControllerSession: the controller's I/O around the pure laws, over one
+// FsuipcClient (any transport). Each control step is one read batch (the
+// state offsets, decoded to SI by the catalog) and one write batch (the
+// control inputs, the 0x310A disconnect refresh, the step counter and, in
+// lockstep, the ack doorbell as the last record). Non-blocking by design so
+// that `spacs run --in-process` can interleave the plant's sim and this
+// session in one thread:
+//
+//   ControllerSession session(scenario, options, client);
+//   while (!session.done()) { plant.step(); session.poll(); }   // lockstep, one thread
+//   MetricsResult m = session.finish();
+//
+// Lockstep protocol (README "Lockstep"): the plant publishes frame k (state,
+// frame counter 0x66CC = k, doorbell 0x66D8 = k last); the controller handles
+// each new k once and acks 0x66DC = k as the last record of its write batch.
+// Every control decision runs on sim time and step counts; the only wall-clock
+// use is the watchdog of wait_for_frame() (a dead plant).
+//
+// Failsafe: 20 frame periods without a new frame -> hold the last commands
+// (warned once); 1 s without frames, or the host lost -> failed() with a
+// message naming the cause (spacs-controller exits 3).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "spacs/bridge/client.hpp"
+#include "spacs/control/design_model.hpp"
+#include "spacs/control/metrics.hpp"
+#include "spacs/control/reference.hpp"
+#include "spacs/control/scenario.hpp"
+#include "spacs/control/strategy.hpp"
+#include "spacs/offsets/geodesy.hpp"
+
+namespace spacs::control {
+
+struct SessionOptions {
+  std::string strategy;      // empty: the scenario's
+  std::optional<std::uint64_t> seed;  // recorded in the metrics (the plant draws with it)
+  bool lockstep = true;
+  std::filesystem::path telemetry_file;  // empty: no telemetry CSV
+  int telemetry_every = 1;               // write every Nth step
+  int stale_frames = 20;                 // hold after this many frame periods without a frame
+  double dead_after_s = 1.0;             // fail after this long without frames
+  double realtime_period_s = 0.001;      // the realtime loop's period
+};
+
+// Raw values of the state offsets as the catalog decodes them (SI).
+struct OffsetFrame {
+  double frame = 0, sim_time = 0, doorbell = 0, sim_mode = 0, sim_status = 0;
+  double latitude = 0, longitude = 0, altitude = 0, pitch = 0, bank = 0, heading = 0;
+  double vbx = 0, vby = 0, vbz = 0, tasx = 0, tasy = 0, tasz = 0;
+  double p = 0, q = 0, r = 0, pdot = 0, qdot = 0, rdot = 0, ax = 0, ay = 0, az = 0;
+  double alpha = 0, beta = 0, tas = 0, ias = 0, mach = 0, density = 0;
+  double elevator = 0, aileron = 0, rudder = 0, left_aileron = 0, right_aileron = 0, left_elevator = 0,
+         right_elevator = 0;
+  double thrust1 = 0, thrust2 = 0, n1_1 = 0, n1_2 = 0;
+};
+
+// Queues the reads of every state offset into `client` (the caller calls process()).
+bridge::Status queue_state_reads(bridge::FsuipcClient& client, OffsetFrame& f) noexcept;
+// Decodes a frame into the aerospace state; `origin` is the first frame's position.
+void decode_state(const OffsetFrame& f, const offsets::LocalTangentFrame& origin, double origin_altitude_m,
+                  SensedState& x) noexcept;
+
+class ControllerSession {
+ public:
+  enum class Result { kIdle, kStepped, kHolding, kDone, kFailed };
+
+  // Set-up: loads the design model and the strategy, opens the telemetry file.
+  // Throws std::runtime_error with a message naming what is wrong.
+  ControllerSession(const ControllerScenario& scenario, const SessionOptions& options, bridge::FsuipcClient& client);
+  ~ControllerSession();
+  ControllerSession(const ControllerSession&) = delete;
+  ControllerSession& operator=(const ControllerSession&) = delete;
+
+  // Lockstep, non-blocking: handles the newest frame if the doorbell moved.
+  Result poll() noexcept;
+  // Lockstep, blocking: waits (spin, then futex) for the next frame up to
+  // `timeout`, then handles it. kFailed after `dead_after_s` without a frame.
+  Result wait_for_frame(std::chrono::nanoseconds timeout) noexcept;
+  // Realtime: one tick of the controller's own clock on whatever frame is current.
+  Result tick() noexcept;
+
+  bool done() const { return done_; }
+  bool failed() const { return failed_; }
+  const std::string& failure() const { return failure_; }
+  std::uint64_t steps() const { return steps_; }
+  double sim_time_s() const { return state_.time_s; }
+  const SensedState& state() const { return state_; }
+  const StepOutputs& last_output() const { return out_; }
+  const DesignModel& design_model() const { return *design_; }
+  const std::string& strategy_name() const { return strategy_name_; }
+  void note_overruns(std::uint64_t n) noexcept { metrics_->note_overrun(n); }
+  // Closes the run: the metrics with the scenario's bounds.
+  MetricsResult finish();
+
+ private:
+  Result handle_frame(bool have_new_frame) noexcept;
+  bool read_frame() noexcept;
+  bool write_commands(std::uint32_t ack_frame) noexcept;
+  void write_telemetry() noexcept;
+  void fail(const char* what) noexcept;
+  void fail_status(const char* what, bridge::Status s) noexcept;
+
+  ControllerScenario scenario_;
+  SessionOptions options_;
+  bridge::FsuipcClient& client_;
+  std::unique_ptr<DesignModel> design_;
+  std::unique_ptr<Strategy> strategy_;
+  std::string strategy_name_;
+  std::unique_ptr<ReferenceGenerator> reference_;
+  std::unique_ptr<MetricsAccumulator> metrics_;
+  std::optional<offsets::LocalTangentFrame> origin_;
+  double origin_altitude_m_ = 0.0;
+  OffsetFrame raw_;
+  SensedState state_;
+  Reference ref_;
+  StepOutputs out_;
+  Command held_;
+  std::uint32_t last_frame_ = 0;
+  double last_frame_time_s_ = 0.0;
+  double frame_period_s_ = 0.001;
+  double last_dt_s_ = 0.001;
+  std::uint64_t steps_ = 0;
+  std::uint64_t ticks_without_frame_ = 0;
+  bool holding_ = false;
+  bool started_ = false;
+  bool done_ = false;
+  bool failed_ = false;
+  std::string failure_;
+  char failure_buf_[256] = {};
+  double next_disconnect_refresh_s_ = 0.0;
+  std::int64_t last_frame_wall_ns_ = 0;
+  std::FILE* telemetry_ = nullptr;
+  std::unique_ptr<char[]> telemetry_buffer_;
+};
+
+}  // namespace spacs::control

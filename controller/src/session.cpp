@@ -1,0 +1,374 @@
+#include "spacs/control/session.hpp"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <stdexcept>
+
+#include <spdlog/spdlog.h>
+
+#include "spacs/bridge/handoff.hpp"
+#include "spacs/offsets/well_known.hpp"
+
+namespace spacs::control {
+
+using bridge::Status;
+using offsets::OffsetId;
+
+namespace {
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr std::uint16_t kFrameDoorbell = 0x66D8;
+}  // namespace
+
+Status queue_state_reads(bridge::FsuipcClient& c, OffsetFrame& f) noexcept {
+  Status s = Status::kOk;
+  auto rd = [&](OffsetId id, double& v) {
+    const Status r = c.read(id, v);
+    if (r != Status::kOk) s = r;
+  };
+  rd(OffsetId::kSpacsFrameCounter, f.frame);
+  rd(OffsetId::kSpacsSimTime, f.sim_time);
+  rd(OffsetId::kSpacsLockstepFrame, f.doorbell);
+  rd(OffsetId::kSpacsSimMode, f.sim_mode);
+  rd(OffsetId::kSpacsSimStatus, f.sim_status);
+  rd(OffsetId::kLatitude, f.latitude);
+  rd(OffsetId::kLongitude, f.longitude);
+  rd(OffsetId::kAltitude, f.altitude);
+  rd(OffsetId::kPitch, f.pitch);
+  rd(OffsetId::kBank, f.bank);
+  rd(OffsetId::kHeadingTrue, f.heading);
+  rd(OffsetId::kVelocityBodyX, f.vbx);
+  rd(OffsetId::kVelocityBodyY, f.vby);
+  rd(OffsetId::kVelocityBodyZ, f.vbz);
+  rd(OffsetId::kAirVelocityBodyX, f.tasx);
+  rd(OffsetId::kAirVelocityBodyY, f.tasy);
+  rd(OffsetId::kAirVelocityBodyZ, f.tasz);
+  rd(OffsetId::kRollRate, f.p);
+  rd(OffsetId::kPitchRate, f.q);
+  rd(OffsetId::kYawRate, f.r);
+  rd(OffsetId::kRollAcceleration, f.pdot);
+  rd(OffsetId::kPitchAcceleration, f.qdot);
+  rd(OffsetId::kYawAcceleration, f.rdot);
+  rd(OffsetId::kAccelerationBodyX, f.ax);
+  rd(OffsetId::kAccelerationBodyY, f.ay);
+  rd(OffsetId::kAccelerationBodyZ, f.az);
+  rd(OffsetId::kAngleOfAttack, f.alpha);
+  rd(OffsetId::kSideslip, f.beta);
+  rd(OffsetId::kTrueAirspeed, f.tas);
+  rd(OffsetId::kIndicatedAirspeed, f.ias);
+  rd(OffsetId::kMachDouble, f.mach);
+  rd(OffsetId::kAmbientDensity, f.density);
+  rd(OffsetId::kElevatorDeflection, f.elevator);
+  rd(OffsetId::kAileronDeflection, f.aileron);
+  rd(OffsetId::kRudderDeflection, f.rudder);
+  rd(OffsetId::kLeftAileronDeflection, f.left_aileron);
+  rd(OffsetId::kRightAileronDeflection, f.right_aileron);
+  rd(OffsetId::kSpacsLeftElevatorDeflection, f.left_elevator);
+  rd(OffsetId::kSpacsRightElevatorDeflection, f.right_elevator);
+  rd(OffsetId::kEngine1JetThrust, f.thrust1);
+  rd(OffsetId::kEngine2JetThrust, f.thrust2);
+  rd(OffsetId::kEngine1N1Percent, f.n1_1);
+  rd(OffsetId::kEngine2N1Percent, f.n1_2);
+  return s;
+}
+
+void decode_state(const OffsetFrame& f, const offsets::LocalTangentFrame& origin, double origin_altitude_m,
+                  SensedState& x) noexcept {
+  x.frame = static_cast<std::uint32_t>(f.frame);
+  x.time_s = f.sim_time;
+  const offsets::LocalPosition lp = origin.to_local({f.latitude, f.longitude});
+  x.p_NB_N = Eigen::Vector3d(lp.north_m, lp.east_m, -(f.altitude - origin_altitude_m));
+  x.altitude_m = f.altitude;
+  x.euler_rad = Eigen::Vector3d(wrap_pi(f.bank), wrap_pi(f.pitch), wrap_pi(f.heading));
+  x.v_NB_B = Eigen::Vector3d(f.vbx, f.vby, f.vbz);
+  x.v_air_B = Eigen::Vector3d(f.tasx, f.tasy, f.tasz);
+  x.w_NB_B = Eigen::Vector3d(f.p, f.q, f.r);
+  x.w_dot_B = Eigen::Vector3d(f.pdot, f.qdot, f.rdot);
+  x.a_NB_B = Eigen::Vector3d(f.ax, f.ay, f.az);
+  // Airspeed, alpha and beta from the air-relative body velocity (full F64
+  // precision; 0x2ED0/0x2ED8 carry the same angles).
+  const double v = x.v_air_B.norm();
+  x.airspeed_mps = v;
+  x.alpha_rad = std::atan2(x.v_air_B(2), x.v_air_B(0));
+  x.beta_rad = v > 1.0e-6 ? std::asin(std::clamp(x.v_air_B(1) / v, -1.0, 1.0)) : f.beta;
+  x.ias_mps = f.ias;
+  x.mach = f.mach;
+  x.density_kgpm3 = f.density;
+  x.surfaces_rad[kLeftAileron] = f.left_aileron;
+  x.surfaces_rad[kRightAileron] = f.right_aileron;
+  x.surfaces_rad[kLeftElevator] = f.left_elevator;
+  x.surfaces_rad[kRightElevator] = f.right_elevator;
+  x.surfaces_rad[kRudder] = f.rudder;
+  x.thrust_n = f.thrust1 + f.thrust2;
+  x.n1 = 0.5 * (f.n1_1 + f.n1_2);
+  x.sim_status = static_cast<std::uint16_t>(f.sim_status);
+}
+
+ControllerSession::ControllerSession(const ControllerScenario& scenario, const SessionOptions& options,
+                                     bridge::FsuipcClient& client)
+    : scenario_(scenario), options_(options), client_(client) {
+  strategy_name_ = options_.strategy.empty() ? scenario_.strategy : options_.strategy;
+  design_ = std::make_unique<DesignModel>(DesignModel::load(scenario_.design_model, scenario_.mass_kg));
+  if (scenario_.mass_kg <= 0.0 && !scenario_.mass_option.empty()) {
+    for (const auto& [name, kg] : design_->model().mass_options()) {
+      if (name == scenario_.mass_option && std::abs(kg - design_->mass_kg()) > 1e-9) {
+        design_ = std::make_unique<DesignModel>(DesignModel::load(scenario_.design_model, kg));
+      }
+    }
+  }
+  strategy_ = make_strategy(strategy_name_, *design_, scenario_);
+  reference_ = std::make_unique<ReferenceGenerator>(scenario_.reference);
+  MetricsSettings ms = scenario_.metrics;
+  ms.strategy = strategy_name_;
+  ms.mass_kg = design_->mass_kg();
+  if (options_.seed) ms.seed = *options_.seed;
+  metrics_ = std::make_unique<MetricsAccumulator>(ms);
+  if (!options_.telemetry_file.empty()) {
+    telemetry_ = std::fopen(options_.telemetry_file.c_str(), "w");
+    if (!telemetry_) throw std::runtime_error(options_.telemetry_file.string() + ": cannot open the telemetry file");
+    telemetry_buffer_ = std::make_unique<char[]>(1 << 20);
+    std::setvbuf(telemetry_, telemetry_buffer_.get(), _IOFBF, 1 << 20);
+    std::fputs(
+        "t_s,frame,north_m,east_m,down_m,altitude_m,airspeed_mps,alpha_deg,beta_deg,phi_deg,theta_deg,psi_deg,"
+        "p_degps,q_degps,r_degps,phi_ref_deg,theta_ref_deg,psi_ref_deg,e_phi_deg,e_theta_deg,e_psi_deg,"
+        "alpha_ref_deg,beta_ref_deg,bank_ref_deg,speed_ref_mps,speed_error_mps,p_cmd_degps,q_cmd_degps,r_cmd_degps,"
+        "cmd_left_aileron_deg,cmd_right_aileron_deg,cmd_left_elevator_deg,cmd_right_elevator_deg,cmd_rudder_deg,"
+        "cmd_throttle,left_aileron_deg,right_aileron_deg,left_elevator_deg,right_elevator_deg,rudder_deg,thrust_n,"
+        "nn_weight_norm,saturated,holding,target_north_m,target_east_m,target_down_m\n",
+        telemetry_);
+  }
+  spdlog::info("controller: scenario {} ({}), strategy {}, design model {} at {:.0f} kg, {}", scenario_.name,
+               scenario_.file.string(), strategy_name_, design_->model().name(), design_->mass_kg(),
+               options_.lockstep ? "lockstep" : "realtime");
+}
+
+ControllerSession::~ControllerSession() {
+  if (telemetry_) std::fclose(telemetry_);
+}
+
+void ControllerSession::fail(const char* what) noexcept {
+  if (failed_) return;
+  failed_ = true;
+  done_ = true;
+  failure_ = what;
+  metrics_->mark_diverged("the controller gave up (peer lost)");
+}
+
+void ControllerSession::fail_status(const char* what, Status s) noexcept {
+  std::snprintf(failure_buf_, sizeof failure_buf_, "%s: %.*s", what, static_cast<int>(bridge::status_name(s).size()),
+                bridge::status_name(s).data());
+  fail(failure_buf_);
+}
+
+bool ControllerSession::read_frame() noexcept {
+  queue_state_reads(client_, raw_);
+  const Status s = client_.process();
+  if (s != Status::kOk) {
+    fail_status("bridge lost", s);
+    return false;
+  }
+  return true;
+}
+
+bool ControllerSession::write_commands(std::uint32_t ack_frame) noexcept {
+  const Command& c = holding_ ? held_ : out_.command;
+  const SurfaceArray& lim = design_->surface_limits_rad();
+  const SymmetricControls sym = symmetric_of(c.surfaces_rad);
+  auto norm = [](double v, double l) { return std::clamp(v / l, -1.0, 1.0); };
+  const double la = std::min(lim[kLeftAileron], lim[kRightAileron]);
+  const double le = std::min(lim[kLeftElevator], lim[kRightElevator]);
+  // The 0x310A refresh comes first in the batch, so the inputs it guards are
+  // never written without it (FSUIPC's order: disconnect, then write).
+  if (state_.time_s >= next_disconnect_refresh_s_) {
+    const double bits = offsets::kDisconnectElevator | offsets::kDisconnectAileron | offsets::kDisconnectRudder |
+                        offsets::kDisconnectAllThrottles;
+    client_.write(OffsetId::kAxisDisconnect, bits);
+    next_disconnect_refresh_s_ = state_.time_s + scenario_.disconnect_refresh_s;
+  }
+  client_.write(OffsetId::kElevatorInput, norm(sym.elevator_rad, le));
+  client_.write(OffsetId::kAileronInput, norm(sym.aileron_rad, la));
+  client_.write(OffsetId::kRudderInput, norm(sym.rudder_rad, lim[kRudder]));
+  client_.write(OffsetId::kThrottle1Lever, c.throttle);
+  client_.write(OffsetId::kThrottle2Lever, c.throttle);
+  client_.write(OffsetId::kThrottle1Axis, c.throttle);
+  client_.write(OffsetId::kThrottle2Axis, c.throttle);
+  if (c.split_surfaces) {
+    client_.write(OffsetId::kSpacsLeftAileronInput, norm(c.surfaces_rad[kLeftAileron], lim[kLeftAileron]));
+    client_.write(OffsetId::kSpacsRightAileronInput, norm(c.surfaces_rad[kRightAileron], lim[kRightAileron]));
+    client_.write(OffsetId::kSpacsLeftElevatorInput, norm(c.surfaces_rad[kLeftElevator], lim[kLeftElevator]));
+    client_.write(OffsetId::kSpacsRightElevatorInput, norm(c.surfaces_rad[kRightElevator], lim[kRightElevator]));
+    client_.write(OffsetId::kSpacsSplitEnable, offsets::kSplitAilerons | offsets::kSplitElevators);
+  } else {
+    client_.write(OffsetId::kSpacsSplitEnable, 0.0);
+  }
+  client_.write(OffsetId::kSpacsControllerStep, static_cast<double>(steps_ & 0xFFFFFFFFu));
+  if (options_.lockstep) client_.write(OffsetId::kSpacsLockstepAck, static_cast<double>(ack_frame));
+  const Status s = client_.process();
+  if (s != Status::kOk) {
+    fail_status("bridge lost", s);
+    return false;
+  }
+  return true;
+}
+
+ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexcept {
+  if (!new_frame) {
+    // Realtime: no new frame this tick.
+    ++ticks_without_frame_;
+    const double silent_s = static_cast<double>(ticks_without_frame_) * options_.realtime_period_s;
+    if (silent_s >= options_.dead_after_s) {
+      std::snprintf(failure_buf_, sizeof failure_buf_, "plant stopped publishing frames (last frame %u at t=%.3f s)",
+                    last_frame_, last_frame_time_s_);
+      fail(failure_buf_);
+      return Result::kFailed;
+    }
+    if (started_ && static_cast<double>(ticks_without_frame_) * options_.realtime_period_s >=
+                        options_.stale_frames * frame_period_s_) {
+      if (!holding_) {
+        holding_ = true;
+        held_ = out_.command;
+        spdlog::warn("controller: no new frame for {} frame periods (last frame {} at t={:.3f} s): holding the "
+                     "last commands", options_.stale_frames, last_frame_, last_frame_time_s_);
+      }
+      if (!write_commands(last_frame_)) return Result::kFailed;
+      return Result::kHolding;
+    }
+    return Result::kIdle;
+  }
+  ticks_without_frame_ = 0;
+  if (holding_) {
+    holding_ = false;
+    spdlog::info("controller: frames are back (frame {}): control resumes", static_cast<std::uint32_t>(raw_.frame));
+  }
+  const std::uint32_t frame = static_cast<std::uint32_t>(raw_.frame);
+  if (!started_) {
+    origin_.emplace(offsets::GeodeticPosition{raw_.latitude, raw_.longitude});
+    origin_altitude_m_ = raw_.altitude;
+  }
+  decode_state(raw_, *origin_, origin_altitude_m_, state_);
+  double dt = state_.time_s - last_frame_time_s_;
+  if (!started_) {
+    dt = scenario_.dt_s;
+    // The command in force: the actual deflections and the throttle that
+    // gives the sensed thrust (the trim the plant started from).
+    Command trim;
+    trim.surfaces_rad = state_.surfaces_rad;
+    Loads full;
+    design_->loads(state_, state_.surfaces_rad, 1.0, full);
+    trim.throttle = full.thrust_n > 1.0 ? std::clamp(state_.thrust_n / full.thrust_n, 0.0, 1.0) : 0.5;
+    strategy_->reset(state_, trim);
+    reference_->start(state_);
+    out_.command = trim;
+    started_ = true;
+  } else if (dt > 0.0) {
+    frame_period_s_ = dt;
+  }
+  if (!(dt > 0.0) || !std::isfinite(dt)) dt = last_dt_s_;
+  last_dt_s_ = dt;
+  last_frame_ = frame;
+  last_frame_time_s_ = state_.time_s;
+  reference_->evaluate(state_.time_s - (metrics_ ? 0.0 : 0.0), state_, ref_);
+  StepInputs in{&state_, &ref_, dt};
+  strategy_->step(in, out_);
+  metrics_->add(state_, ref_, out_.telemetry);
+  ++steps_;
+  if (!write_commands(frame)) return Result::kFailed;
+  write_telemetry();
+  const bool stopped = (raw_.sim_status != 0.0) && ((static_cast<unsigned>(raw_.sim_status) & offsets::kSimStopped) != 0);
+  if (stopped || state_.time_s >= scenario_.duration_s - 0.5 * dt) done_ = true;
+  return done_ ? Result::kDone : Result::kStepped;
+}
+
+ControllerSession::Result ControllerSession::poll() noexcept {
+  if (done_) return failed_ ? Result::kFailed : Result::kDone;
+  std::uint32_t now = 0;
+  const Status s = client_.wait_doorbell(kFrameDoorbell, last_frame_, std::chrono::nanoseconds(0), now);
+  if (s == Status::kTimeout) return Result::kIdle;
+  if (s != Status::kOk) {
+    fail_status("bridge lost", s);
+    return Result::kFailed;
+  }
+  if (!read_frame()) return Result::kFailed;
+  const auto frame = static_cast<std::uint32_t>(raw_.frame);
+  if (frame == last_frame_ && started_) return Result::kIdle;
+  last_frame_wall_ns_ = bridge::monotonic_ns();
+  return handle_frame(true);
+}
+
+ControllerSession::Result ControllerSession::wait_for_frame(std::chrono::nanoseconds timeout) noexcept {
+  if (done_) return failed_ ? Result::kFailed : Result::kDone;
+  if (last_frame_wall_ns_ == 0) last_frame_wall_ns_ = bridge::monotonic_ns();
+  std::uint32_t now = 0;
+  const Status s = client_.wait_doorbell(kFrameDoorbell, last_frame_, timeout, now);
+  if (s == Status::kTimeout) {
+    // The watchdog is the one wall-clock decision: a plant that is dead.
+    const double silent_s = static_cast<double>(bridge::monotonic_ns() - last_frame_wall_ns_) * 1e-9;
+    if (silent_s >= options_.dead_after_s) {
+      std::snprintf(failure_buf_, sizeof failure_buf_, "plant stopped publishing frames (last frame %u at t=%.3f s)",
+                    last_frame_, last_frame_time_s_);
+      fail(failure_buf_);
+      return Result::kFailed;
+    }
+    // The host may be gone while nobody rings: a cheap batch tells.
+    client_.read(OffsetId::kSpacsHostHeartbeat, raw_.frame);
+    const Status ps = client_.process();
+    if (ps != Status::kOk) {
+      fail_status("bridge lost", ps);
+      return Result::kFailed;
+    }
+    raw_.frame = last_frame_;
+    return Result::kIdle;
+  }
+  if (s != Status::kOk) {
+    fail_status("bridge lost", s);
+    return Result::kFailed;
+  }
+  if (!read_frame()) return Result::kFailed;
+  if (static_cast<std::uint32_t>(raw_.frame) == last_frame_ && started_) return Result::kIdle;
+  last_frame_wall_ns_ = bridge::monotonic_ns();
+  return handle_frame(true);
+}
+
+ControllerSession::Result ControllerSession::tick() noexcept {
+  if (done_) return failed_ ? Result::kFailed : Result::kDone;
+  if (!read_frame()) return Result::kFailed;
+  const auto frame = static_cast<std::uint32_t>(raw_.frame);
+  const bool fresh = frame != 0 && (frame != last_frame_ || !started_);
+  if (!started_ && !fresh) {
+    // Nothing published yet: wait for the first frame within dead_after_s.
+    return handle_frame(false) == Result::kFailed ? Result::kFailed : Result::kIdle;
+  }
+  return handle_frame(fresh);
+}
+
+void ControllerSession::write_telemetry() noexcept {
+  if (!telemetry_ || (steps_ - 1) % static_cast<std::uint64_t>(std::max(options_.telemetry_every, 1)) != 0) return;
+  const SensedState& x = state_;
+  const Telemetry& t = out_.telemetry;
+  const Command& c = out_.command;
+  const Eigen::Vector3d tgt = reference_->target_position(x.time_s);
+  const double d = kRadToDeg;
+  std::fprintf(telemetry_,
+               "%.4f,%u,%.3f,%.3f,%.3f,%.3f,%.4f,%.5f,%.6f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,"
+               "%.5f,%.6f,%.5f,%.4f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f,"
+               "%.5f,%d,%d,%.2f,%.2f,%.2f\n",
+               x.time_s, x.frame, x.p_NB_N(0), x.p_NB_N(1), x.p_NB_N(2), x.altitude_m, x.airspeed_mps, x.alpha_rad * d,
+               x.beta_rad * d, x.euler_rad(0) * d, x.euler_rad(1) * d, x.euler_rad(2) * d, x.w_NB_B(0) * d,
+               x.w_NB_B(1) * d, x.w_NB_B(2) * d, t.attitude_ref_rad(0) * d, t.attitude_ref_rad(1) * d,
+               t.attitude_ref_rad(2) * d, t.attitude_error_rad(0) * d, t.attitude_error_rad(1) * d,
+               t.attitude_error_rad(2) * d, t.aero_ref_rad(0) * d, t.aero_ref_rad(1) * d, t.aero_ref_rad(2) * d,
+               t.speed_ref_mps, t.speed_error_mps, t.rate_cmd_radps(0) * d, t.rate_cmd_radps(1) * d,
+               t.rate_cmd_radps(2) * d, c.surfaces_rad[kLeftAileron] * d, c.surfaces_rad[kRightAileron] * d,
+               c.surfaces_rad[kLeftElevator] * d, c.surfaces_rad[kRightElevator] * d, c.surfaces_rad[kRudder] * d,
+               c.throttle, x.surfaces_rad[kLeftAileron] * d, x.surfaces_rad[kRightAileron] * d,
+               x.surfaces_rad[kLeftElevator] * d, x.surfaces_rad[kRightElevator] * d, x.surfaces_rad[kRudder] * d,
+               x.thrust_n, t.nn_weight_norm, t.saturated ? 1 : 0, holding_ ? 1 : 0, tgt(0), tgt(1), tgt(2));
+}
+
+MetricsResult ControllerSession::finish() {
+  if (telemetry_) std::fflush(telemetry_);
+  return metrics_->finish(scenario_.bounds);
+}
+
+}  // namespace spacs::control
