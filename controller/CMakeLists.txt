@@ -19,7 +19,9 @@ add_library(spacs_controller
   src/metrics.cpp
   src/scenario.cpp
   src/session.cpp
-  src/rt_loop.cpp)
+  src/rt_loop.cpp
+  src/identification.cpp
+  src/excitation.cpp)
 add_library(spacs::controller ALIAS spacs_controller)
 set_target_properties(spacs_controller PROPERTIES EXPORT_NAME controller OUTPUT_NAME spacs_controller)
 target_include_directories(spacs_controller PUBLIC
@@ -39,3 +41,8 @@ add_executable(spacs-controller app/main.cpp)
 target_link_libraries(spacs-controller PRIVATE spacs::controller spdlog::spdlog CLI11::CLI11)
 spacs_target_warnings(spacs-controller)
 install(TARGETS spacs-controller RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(spacs-identify app/identify_main.cpp)
+target_link_libraries(spacs-identify PRIVATE spacs::controller CLI11::CLI11 nlohmann_json::nlohmann_json)
+spacs_target_warnings(spacs-identify)
+install(TARGETS spacs-identify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -260,7 +260,7 @@ ControllerScenario load_scenario(const std::filesystem::path& file) {
   if (!top.has("controller")) top.fail("controller", "missing: the scenario has no controller section");
   Reader c = top.sub("controller");
   c.allow({"strategy", "design_model", "limits", "disconnect_refresh_s", "reference", "gains", "switching", "metrics",
-           "bounds"});
+           "bounds", "excitation"});
   s.strategy = c.str("strategy", s.strategy);
   {
     bool known = s.strategy == "switching";
@@ -369,6 +369,31 @@ ControllerScenario load_scenario(const std::filesystem::path& file) {
         if (!known) e.fail("strategy", "unknown strategy \"" + sw.strategy + "\"");
         s.switching.push_back(sw);
       }
+    }
+  }
+  if (c.has("excitation")) {
+    const json& ex = c.raw("excitation");
+    if (!ex.is_array()) c.fail("excitation", "expected an array of pulses");
+    for (std::size_t i = 0; i < ex.size(); ++i) {
+      Reader e(f, ex[i], c.field("excitation") + "[" + std::to_string(i) + "]");
+      e.allow({"axis", "shape", "start_s", "pulse_s", "amplitude_deg", "amplitude"});
+      ExcitationPulse p;
+      const std::string axis = e.str("axis", "");
+      if (axis == "elevator") p.axis = ExcitationAxis::kElevator;
+      else if (axis == "aileron") p.axis = ExcitationAxis::kAileron;
+      else if (axis == "rudder") p.axis = ExcitationAxis::kRudder;
+      else if (axis == "differential_elevator") p.axis = ExcitationAxis::kDifferentialElevator;
+      else if (axis == "flaperon") p.axis = ExcitationAxis::kFlaperon;
+      else if (axis == "throttle") p.axis = ExcitationAxis::kThrottle;
+      else e.fail("axis", "expected elevator, aileron, rudder, differential_elevator, flaperon or throttle");
+      const std::string shape = e.str("shape", "doublet");
+      if (shape == "doublet") p.shape = ExcitationShape::kDoublet;
+      else if (shape == "3211") p.shape = ExcitationShape::k3211;
+      else e.fail("shape", "expected \"doublet\" or \"3211\"");
+      p.start_s = e.nonneg("start_s", 0.0);
+      p.pulse_s = e.positive("pulse_s", 0.5);
+      p.amplitude = p.axis == ExcitationAxis::kThrottle ? e.num("amplitude", 0.0) : e.num("amplitude_deg", 0.0) * kDeg;
+      s.excitation.push_back(p);
     }
   }
   MetricsSettings& ms = s.metrics;

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "spacs/bridge/handoff.hpp"
+#include "spacs/control/excitation.hpp"
 #include "spacs/offsets/well_known.hpp"
 
 namespace spacs::control {
@@ -135,7 +136,8 @@ ControllerSession::ControllerSession(const ControllerScenario& scenario, const S
         "alpha_ref_deg,beta_ref_deg,bank_ref_deg,speed_ref_mps,speed_error_mps,p_cmd_degps,q_cmd_degps,r_cmd_degps,"
         "cmd_left_aileron_deg,cmd_right_aileron_deg,cmd_left_elevator_deg,cmd_right_elevator_deg,cmd_rudder_deg,"
         "cmd_throttle,left_aileron_deg,right_aileron_deg,left_elevator_deg,right_elevator_deg,rudder_deg,thrust_n,"
-        "nn_weight_norm,saturated,holding,target_north_m,target_east_m,target_down_m\n",
+        "nn_weight_norm,saturated,holding,target_north_m,target_east_m,target_down_m,pdot_degps2,qdot_degps2,"
+        "rdot_degps2,ax_mps2,ay_mps2,az_mps2,density_kgpm3,mach\n",
         telemetry_);
   }
   spdlog::info("controller: scenario {} ({}), strategy {}, design model {} at {:.0f} kg, {}", scenario_.name,
@@ -271,6 +273,10 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
   reference_->evaluate(state_.time_s - (metrics_ ? 0.0 : 0.0), state_, ref_);
   StepInputs in{&state_, &ref_, dt};
   strategy_->step(in, out_);
+  if (!scenario_.excitation.empty()) {
+    apply_excitation(scenario_.excitation, state_.time_s, out_.command);
+    strategy_->applied(out_.command);
+  }
   metrics_->add(state_, ref_, out_.telemetry);
   ++steps_;
   if (!write_commands(frame)) return Result::kFailed;
@@ -352,7 +358,7 @@ void ControllerSession::write_telemetry() noexcept {
   std::fprintf(telemetry_,
                "%.4f,%u,%.3f,%.3f,%.3f,%.3f,%.4f,%.5f,%.6f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,"
                "%.5f,%.6f,%.5f,%.4f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f,"
-               "%.5f,%d,%d,%.2f,%.2f,%.2f\n",
+               "%.5f,%d,%d,%.2f,%.2f,%.2f,%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.8f,%.6f\n",
                x.time_s, x.frame, x.p_NB_N(0), x.p_NB_N(1), x.p_NB_N(2), x.altitude_m, x.airspeed_mps, x.alpha_rad * d,
                x.beta_rad * d, x.euler_rad(0) * d, x.euler_rad(1) * d, x.euler_rad(2) * d, x.w_NB_B(0) * d,
                x.w_NB_B(1) * d, x.w_NB_B(2) * d, t.attitude_ref_rad(0) * d, t.attitude_ref_rad(1) * d,
@@ -363,7 +369,9 @@ void ControllerSession::write_telemetry() noexcept {
                c.surfaces_rad[kLeftElevator] * d, c.surfaces_rad[kRightElevator] * d, c.surfaces_rad[kRudder] * d,
                c.throttle, x.surfaces_rad[kLeftAileron] * d, x.surfaces_rad[kRightAileron] * d,
                x.surfaces_rad[kLeftElevator] * d, x.surfaces_rad[kRightElevator] * d, x.surfaces_rad[kRudder] * d,
-               x.thrust_n, t.nn_weight_norm, t.saturated ? 1 : 0, holding_ ? 1 : 0, tgt(0), tgt(1), tgt(2));
+               x.thrust_n, t.nn_weight_norm, t.saturated ? 1 : 0, holding_ ? 1 : 0, tgt(0), tgt(1), tgt(2),
+               x.w_dot_B(0) * d, x.w_dot_B(1) * d, x.w_dot_B(2) * d, x.a_NB_B(0), x.a_NB_B(1), x.a_NB_B(2),
+               x.density_kgpm3, x.mach);
 }
 
 MetricsResult ControllerSession::finish() {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "spacs/control/design_model.hpp"
+#include "spacs/control/excitation.hpp"
 #include "spacs/control/metrics.hpp"
 #include "spacs/control/reference.hpp"
 #include "spacs/control/scenario.hpp"
@@ -111,6 +112,10 @@ inline MilResult fly_model_in_loop(const ControllerScenario& sc, const std::stri
     StepInputs in{&s, &ref, dt};
     StepOutputs out;
     strategy->step(in, out);
+    if (!sc.excitation.empty()) {
+      apply_excitation(sc.excitation, t, out.command);
+      strategy->applied(out.command);
+    }
     acc.add(s, ref, out.telemetry);
     if (observe) observe(s, out);
     const double e = out.telemetry.rate_error_radps.norm();

@@ -15,6 +15,7 @@
 
 #include "spacs/control/asymmetric_ndi.hpp"
 #include "spacs/control/design_model.hpp"
+#include "spacs/control/excitation.hpp"
 #include "spacs/control/metrics.hpp"
 #include "spacs/control/pid_law.hpp"
 #include "spacs/control/practical_ndi.hpp"
@@ -57,6 +58,7 @@ struct ControllerScenario {
   std::string gains_json;  // the "gains" object, kept as text for make_strategy()
   std::vector<ScenarioSwitch> switching;
   double switch_blend_s = 1.0;
+  std::vector<ExcitationPulse> excitation;  // identification flights
   MetricsSettings metrics;
   std::vector<Bound> bounds;
 };
