@@ -13,9 +13,13 @@ add_library(spacs_bridge
   src/offset_log.cpp
   src/record_ring.cpp
   src/recorder.cpp
-  src/replay_transport.cpp)
+  src/replay_transport.cpp
+  src/sha256.cpp
+  src/tcp_protocol.cpp
+  src/tcp_socket.cpp
+  src/tcp_transport.cpp)
 if(NOT WIN32)
-  target_sources(spacs_bridge PRIVATE src/shm_segment.cpp src/shm_transport.cpp)
+  target_sources(spacs_bridge PRIVATE src/shm_segment.cpp src/shm_transport.cpp src/tcp_server.cpp)
 endif()
 add_library(spacs::bridge ALIAS spacs_bridge)
 set_target_properties(spacs_bridge PROPERTIES EXPORT_NAME bridge OUTPUT_NAME spacs_bridge)

@@ -25,7 +25,15 @@ bool process_gone(std::uint32_t pid) { return ::kill(static_cast<pid_t>(pid), 0)
 }  // namespace
 
 BridgeDaemon::BridgeDaemon(const DaemonOptions& options) : options_(options) {
-  shm::CreateResult created = shm::create_segment(options_.instance, 0);
+  if (!options_.upstream.empty()) {
+    // Open the upstream first: a host that is not there is an error for the shell.
+    if (!options_.upstream.starts_with("tcp://")) {
+      throw std::runtime_error("--upstream must be tcp://HOST:PORT, got " + options_.upstream);
+    }
+    upstream_for(ClientRole::kClient);
+  }
+  shm::CreateResult created =
+      shm::create_segment(options_.instance, options_.upstream.empty() ? 0u : std::uint32_t{shm::kRemoteSpace});
   if (!created.mapping) throw std::runtime_error(created.error);
   mapping_ = std::move(created.mapping);
   creation_note_ = std::move(created.note);
@@ -43,12 +51,88 @@ BridgeDaemon::BridgeDaemon(const DaemonOptions& options) : options_(options) {
     }
   }
   service_thread_ = std::thread([this] { serve_requests(); });
+  if (!options_.listen.empty()) {
+    std::string why;
+    auto endpoint = tcp::parse_endpoint(options_.listen, why, /*allow_any_port=*/true);
+    if (!endpoint) {
+      stop();
+      throw std::runtime_error("--listen " + options_.listen + ": " + why);
+    }
+    TcpServerOptions tcp_options;
+    tcp_options.endpoint = *endpoint;
+    tcp_options.max_clients = options_.max_tcp_clients;
+    tcp_options.idle_timeout_ms = options_.tcp_idle_timeout_s * 1000;
+    try {
+      if (!options_.auth_key_file.empty()) tcp_options.key = tcp::load_key_file(options_.auth_key_file);
+      tcp_ = std::make_unique<TcpServer>(
+          tcp_options,
+          TcpServerHandlers{[this](std::span<std::byte> b, const BatchOrigin& o) { return handle_batch(b, o); },
+                            [this](std::uint16_t a, std::uint32_t l, std::chrono::nanoseconds t, std::uint32_t& v) {
+                              return handle_wait(a, l, t, v);
+                            }});
+    } catch (...) {
+      stop();
+      throw;
+    }
+  }
+}
+
+Connection& BridgeDaemon::upstream_for(ClientRole role) {
+  std::unique_ptr<Connection>& slot = role == ClientRole::kSimulator ? upstream_simulator_ : upstream_client_;
+  if (!slot) {
+    ConnectOptions options;
+    options.role = role;
+    options.application_name = "spacs-bridge:" + options_.instance;
+    OpenResult opened = open_connection(options_.upstream, options);
+    if (!opened.connection) throw std::runtime_error("upstream " + options_.upstream + ": " + opened.message);
+    slot = std::move(opened.connection);
+  }
+  return *slot;
+}
+
+Status BridgeDaemon::handle_batch(std::span<std::byte> batch, const BatchOrigin& origin) {
+  shm::Segment& seg = mapping_->segment();
+  if (options_.upstream.empty()) return shm::apply_locked(seg, batch, origin);
+  Status status;
+  {
+    std::lock_guard lock(upstream_mutex_);
+    try {
+      status = upstream_for(origin.role).transact(batch);
+    } catch (const std::exception&) {
+      status = Status::kSendMsg;
+    }
+  }
+  if (std::atomic_ref<std::uint32_t>(seg.ring.enabled).load(std::memory_order_acquire) != 0) {
+    // The space is upstream; the ring still wants the order batches went out in.
+    if (shm::lock_space(seg) == Status::kOk) {
+      ring_append(seg.ring, origin, 0, monotonic_ns(), status, batch, true);
+      shm::unlock_space(seg);
+    }
+  }
+  return status;
+}
+
+Status BridgeDaemon::handle_wait(std::uint16_t address, std::uint32_t last, std::chrono::nanoseconds timeout,
+                                 std::uint32_t& value) {
+  const int index = doorbell_index(address);
+  if (index < 0) return Status::kData;
+  if (!options_.upstream.empty()) {
+    std::lock_guard lock(upstream_mutex_);
+    return upstream_for(ClientRole::kClient).wait_doorbell(address, last, timeout, value);
+  }
+  shm::Segment& seg = mapping_->segment();
+  const auto i = static_cast<std::size_t>(index);
+  const WaitResult r = wait_for_change(
+      {reinterpret_cast<std::uint32_t*>(seg.space.at(address)), &seg.header.doorbell_waiters[i], true}, last,
+      timeout, HandoffPolicy{}, value);
+  return r == WaitResult::kChanged ? Status::kOk : Status::kTimeout;
 }
 
 BridgeDaemon::~BridgeDaemon() { stop(); }
 
 void BridgeDaemon::stop() {
   if (stopping_.exchange(true)) return;
+  if (tcp_) tcp_->stop();
   shm::Segment& seg = mapping_->segment();
   // Wake the service thread so that it sees stopping_.
   atomic(seg.header.service_doorbell).fetch_add(1, std::memory_order_seq_cst);
@@ -105,7 +189,7 @@ void BridgeDaemon::serve_requests() {
       }
       const BatchOrigin origin{static_cast<std::uint16_t>(i), slot.pid, static_cast<ClientRole>(slot.role),
                                std::string_view(slot.name.data()), &announced_epoch_[i]};
-      const Status status = shm::apply_locked(seg, batch, origin);
+      const Status status = handle_batch(batch, origin);
       slot.reply_status = static_cast<std::uint32_t>(status);
       atomic(slot.request_state).store(static_cast<std::uint32_t>(RequestState::kAnswered),
                                        std::memory_order_seq_cst);
@@ -135,6 +219,10 @@ DaemonStatistics BridgeDaemon::statistics() {
   stats.lock_recoveries = atomic(seg.header.lock_recoveries).load();
   stats.serviced = serviced_.load();
   stats.recording = recorder_ ? recorder_->statistics() : final_recording_;
+  if (tcp_) {
+    stats.tcp = tcp_->statistics();
+    stats.listening = true;
+  }
   return stats;
 }
 

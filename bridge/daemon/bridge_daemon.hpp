@@ -12,9 +12,12 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <mutex>
 #include <thread>
 
+#include "spacs/bridge/connection.hpp"
 #include "spacs/bridge/recorder.hpp"
+#include "spacs/bridge/tcp_server.hpp"
 #include "spacs/bridge/shm_segment.hpp"
 
 namespace spacs::bridge {
@@ -23,6 +26,11 @@ struct DaemonOptions {
   std::string instance = "default";
   std::string record_path;              // empty: no recording
   std::string record_metadata = "{}";   // JSON object for the log header (what replay needs)
+  std::string listen;                   // HOST:PORT for remote clients; empty: none
+  std::string auth_key_file;            // shared key for tcp clients (required beyond loopback)
+  std::string upstream;                 // tcp://HOST:PORT: forward every batch there
+  std::size_t max_tcp_clients = 32;
+  int tcp_idle_timeout_s = 30;
 };
 
 struct DaemonStatistics {
@@ -34,6 +42,8 @@ struct DaemonStatistics {
   std::uint64_t serviced = 0;
   std::uint64_t lock_recoveries = 0;
   RecordingStatistics recording;
+  TcpServerStatistics tcp;
+  bool listening = false;
 };
 
 class BridgeDaemon {
@@ -53,16 +63,27 @@ class BridgeDaemon {
   void stop();
 
   const std::string& creation_note() const { return creation_note_; }
+  std::uint16_t tcp_port() const { return tcp_ ? tcp_->port() : 0; }
 
  private:
   void serve_requests();
   void reap_departed_clients();
+  // Applies a batch: to the own offset space, or forwarded to the upstream host.
+  Status handle_batch(std::span<std::byte> batch, const BatchOrigin& origin);
+  Status handle_wait(std::uint16_t address, std::uint32_t last, std::chrono::nanoseconds timeout,
+                     std::uint32_t& value);
+  Connection& upstream_for(ClientRole role);
 
   DaemonOptions options_;
   std::unique_ptr<shm::MappedSegment> mapping_;
   std::string creation_note_;
   std::unique_ptr<Recorder> recorder_;
   RecordingStatistics final_recording_;
+  // Forwarding (--upstream): one connection per role, so that the simulator's
+  // state writes keep their role upstream. Guarded by upstream_mutex_.
+  std::mutex upstream_mutex_;
+  std::unique_ptr<Connection> upstream_client_, upstream_simulator_;
+  std::unique_ptr<TcpServer> tcp_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> serviced_{0};
   std::thread service_thread_;

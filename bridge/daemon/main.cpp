@@ -27,6 +27,10 @@ void log_statistics(const DaemonStatistics& s, const char* when, bool recording)
                "serviced {}; dead lock holders recovered {}",
                when, s.clients_attached, s.clients_seen, s.batches, s.bytes, s.rejected, s.serviced,
                s.lock_recoveries);
+  if (s.listening) {
+    spdlog::info("tcp ({}): {} sessions now, {} accepted, {} refused, {} bad frames, {} batches", when,
+                 s.tcp.sessions, s.tcp.accepted, s.tcp.refused, s.tcp.bad_frames, s.tcp.batches);
+  }
   if (recording) {
     spdlog::info("recording ({}): {} records, {} batches, {} bytes; gaps {}{}", when,
                  s.recording.records, s.recording.batches, s.recording.bytes, s.recording.gaps,
@@ -92,6 +96,15 @@ int main(int argc, char** argv) {
                  "record every batch and reply into this offset log (.sol)");
   app.add_option("--record-metadata", options.record_metadata,
                  "JSON object stored in the log header (scenario, aircraft, strategy, seed, step_s)");
+  app.add_option("--listen", options.listen,
+                 "serve remote clients (tcp://HOST:PORT) on HOST:PORT; loopback unless told otherwise");
+  app.add_option("--auth-key", options.auth_key_file,
+                 "file with the shared key tcp clients must prove (required to listen beyond loopback)");
+  app.add_option("--upstream", options.upstream,
+                 "forward every batch to this host (tcp://HOST:PORT) instead of the own offset space");
+  app.add_option("--max-tcp-clients", options.max_tcp_clients, "tcp sessions at most")->capture_default_str();
+  app.add_option("--tcp-idle-timeout", options.tcp_idle_timeout_s, "close tcp sessions idle this long (s)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -110,6 +123,8 @@ int main(int argc, char** argv) {
     spdlog::info("serving instance '{}' at /dev/shm/spacs-{} (pid {})", options.instance,
                  options.instance, ::getpid());
     if (!options.record_path.empty()) spdlog::info("recording to {}", options.record_path);
+    if (daemon.tcp_port() != 0) spdlog::info("listening for tcp clients on port {}", daemon.tcp_port());
+    if (!options.upstream.empty()) spdlog::info("forwarding every batch to {}", options.upstream);
     Server server(daemon, !options.record_path.empty());
     server.run();
     daemon.stop();

@@ -5,6 +5,7 @@
 #include "spacs/bridge/local_transport.hpp"
 #include "spacs/bridge/replay_transport.hpp"
 #include "spacs/bridge/shm_transport.hpp"
+#include "spacs/bridge/tcp_transport.hpp"
 
 namespace spacs::bridge {
 
@@ -47,8 +48,9 @@ OpenResult open_connection(std::string_view uri, const ConnectOptions& options) 
     }
     return result;
   }
+  if (uri.starts_with("tcp://")) return open_tcp(uri.substr(6), options);
   result.status = Status::kNoFs;
-  if (uri.starts_with("tcp://") || uri == "win32") {
+  if (uri == "win32") {
     result.message = "transport '" + std::string(uri) + "' is not built into this spacs yet";
   } else {
     result.message = "unknown FSUIPC URI '" + std::string(uri) +

@@ -16,7 +16,9 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
+#include <ctime>
 #include <cstring>
 
 #include "spacs/bridge/handoff.hpp"
@@ -72,6 +74,7 @@ class ShmConnection final : public Connection {
     const int index = doorbell_index(address);
     if (index < 0) return Status::kData;
     const std::int64_t deadline = monotonic_ns() + timeout.count();
+    if ((segment_->header.flags & shm::kRemoteSpace) != 0) return poll_remote_doorbell(address, last_seen, deadline, now_value);
     // Wait in slices so that a daemon that dies meanwhile is noticed within
     // the liveness limit, not only at the caller's (possibly long) timeout.
     for (;;) {
@@ -158,6 +161,24 @@ class ShmConnection final : public Connection {
     } catch (...) {
     }
     return s;
+  }
+
+  // The doorbell words live upstream: read them through the daemon every
+  // 200 us (a documented limit of forwarding; local lockstep never polls).
+  Status poll_remote_doorbell(std::uint16_t address, std::uint32_t last_seen, std::int64_t deadline,
+                              std::uint32_t& now_value) noexcept {
+    std::array<std::byte, 64> storage{};
+    for (;;) {
+      BatchWriter writer(storage);
+      std::size_t at = 0;
+      writer.add_read_in_place(address, 4, at);
+      if (Status s = transact(writer.finish()); s != Status::kOk) return s;
+      std::memcpy(&now_value, storage.data() + at, 4);
+      if (now_value != last_seen) return Status::kOk;
+      if (monotonic_ns() >= deadline) return Status::kTimeout;
+      timespec nap{0, 200'000};
+      nanosleep(&nap, nullptr);
+    }
   }
 
   Status transact_local(std::span<std::byte> batch) noexcept {

@@ -1,4 +1,4 @@
-spacs_add_gtest(bridge_test SOURCES batch_test.cpp host_test.cpp offset_log_test.cpp replay_test.cpp
+spacs_add_gtest(bridge_test SOURCES batch_test.cpp host_test.cpp offset_log_test.cpp replay_test.cpp sha256_test.cpp
                 LIBS spacs::bridge)
 # Threads handing off through futexes and a shared host: also run under ThreadSanitizer.
 spacs_add_gtest(bridge_concurrency_test SOURCES handoff_test.cpp local_transport_test.cpp
@@ -24,3 +24,8 @@ spacs_add_gtest(bridge_recording_test SOURCES recording_test.cpp LIBS spacs::bri
 target_include_directories(bridge_recording_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(bridge_recording_test PRIVATE SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>")
 add_dependencies(bridge_recording_test spacs-bridge)
+
+spacs_add_gtest(bridge_tcp_test SOURCES tcp_test.cpp LIBS spacs::bridge LABELS integration TIMEOUT 120)
+target_include_directories(bridge_tcp_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(bridge_tcp_test PRIVATE SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>")
+add_dependencies(bridge_tcp_test spacs-bridge)

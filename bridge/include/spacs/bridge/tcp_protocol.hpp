@@ -1,0 +1,74 @@
+// The tcp transport's wire protocol (version 1): FSUIPC batches in framed,
+// versioned, length-limited messages (README "Network bridge").
+//
+// Frame: 16-byte header {u32 magic "SPTC", u16 version, u16 type, u32 payload
+// bytes, u32 sequence}, then the payload; little-endian. A payload larger than
+// kMaxFramePayload, a wrong magic or version, or an unexpected type ends the
+// connection with an kError frame naming the problem; nothing is applied.
+//
+// Session:
+//   client kHello     {u16 role, u16 name bytes, name}
+//   server kChallenge {u8 key required, 32-byte random nonce}
+//   client kAuth      {HMAC-SHA-256(shared key, nonce || "spacs-tcp-1" || name)} (zeros without a key)
+//   server kWelcome   {} or kError {text}, then close
+//   then any number of
+//   client kBatch     {batch}                       server kBatchReply {u32 status, batch}
+//   client kWait      {u16 address, u32 last, u32 timeout_ms}
+//                                                   server kWaitReply  {u32 status, u32 value}
+//   client kPing      {}                            server kPong       {}
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "spacs/bridge/batch.hpp"
+#include "spacs/bridge/sha256.hpp"
+
+namespace spacs::bridge::tcp {
+
+inline constexpr std::uint32_t kMagic = 0x43545053;  // "SPTC"
+inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::size_t kHeaderBytes = 16;
+inline constexpr std::size_t kMaxFramePayload = kMappingBytes + 64;
+inline constexpr std::size_t kNonceBytes = 32;
+inline constexpr std::size_t kMaxNameBytes = 64;
+inline constexpr char kAuthContext[] = "spacs-tcp-1";
+
+enum class FrameType : std::uint16_t {
+  kHello = 1, kChallenge = 2, kAuth = 3, kWelcome = 4,
+  kBatch = 5, kBatchReply = 6, kWait = 7, kWaitReply = 8,
+  kError = 9, kPing = 10, kPong = 11,
+};
+
+struct FrameHeader {
+  FrameType type = FrameType::kError;
+  std::uint32_t payload_bytes = 0;
+  std::uint32_t sequence = 0;
+};
+
+void encode_header(const FrameHeader& header, std::byte* out);
+// Checks magic, version, type and size; on failure returns nullopt and says why.
+std::optional<FrameHeader> decode_header(const std::byte* in, std::string& why);
+
+// The MAC a client proves its key with.
+Sha256Digest auth_mac(std::span<const std::byte> key, std::span<const std::byte> nonce, std::string_view name);
+
+// Reads a shared key file (its bytes, trailing whitespace trimmed). Throws
+// std::runtime_error when it is missing, empty, or readable by group/others.
+std::vector<std::byte> load_key_file(const std::string& path);
+
+struct Endpoint {
+  std::string host;
+  std::uint16_t port = 0;
+};
+// "HOST:PORT" or ":PORT" (host defaults to 127.0.0.1); nullopt and why when
+// malformed. Port 0 (any free port) only where `allow_any_port` (listening).
+std::optional<Endpoint> parse_endpoint(std::string_view text, std::string& why, bool allow_any_port = false);
+bool is_loopback(const std::string& host);
+
+}  // namespace spacs::bridge::tcp

@@ -1,0 +1,75 @@
+// The tcp server of spacs-bridge --listen HOST:PORT (protocol in
+// tcp_protocol.hpp). One thread accepts; each session has its own thread
+// with blocking frames and deadlines, so a slow or dead peer holds only its
+// own thread.
+//
+// Limits (README "Network bridge"): frames of at most tcp::kMaxFramePayload
+// bytes; at most `max_clients` sessions (more are refused with a reason);
+// a session idle for `idle_timeout_ms` is closed; loopback by default, and a
+// shared key is required to listen beyond loopback. Every violation ends the
+// session with an error frame naming it and applies nothing.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "spacs/bridge/record_ring.hpp"
+#include "spacs/bridge/status.hpp"
+#include "spacs/bridge/tcp_protocol.hpp"
+
+namespace spacs::bridge {
+
+struct TcpServerOptions {
+  tcp::Endpoint endpoint{"127.0.0.1", 0};  // port 0: any free port (see port())
+  std::vector<std::byte> key;               // empty: no authentication (loopback only)
+  std::size_t max_clients = 32;
+  int idle_timeout_ms = 30000;
+};
+
+struct TcpServerHandlers {
+  // Applies a batch for a remote client (in place, replies filled).
+  std::function<Status(std::span<std::byte> batch, const BatchOrigin& origin)> batch;
+  // Waits on a doorbell for a remote client.
+  std::function<Status(std::uint16_t address, std::uint32_t last, std::chrono::nanoseconds timeout,
+                       std::uint32_t& value)>
+      wait;
+};
+
+struct TcpServerStatistics {
+  std::uint64_t accepted = 0;
+  std::uint64_t refused = 0;      // over the client limit, or failed authentication
+  std::uint64_t bad_frames = 0;   // protocol violations
+  std::uint64_t batches = 0;
+  std::size_t sessions = 0;       // now
+};
+
+class TcpServer {
+ public:
+  // Binds and listens; throws std::runtime_error with the reason (a
+  // non-loopback address without a key, an address in use) so that it
+  // reaches the shell before anything is served.
+  TcpServer(TcpServerOptions options, TcpServerHandlers handlers);
+  ~TcpServer();
+  TcpServer(const TcpServer&) = delete;
+  TcpServer& operator=(const TcpServer&) = delete;
+
+  std::uint16_t port() const { return port_; }
+  void stop();
+  TcpServerStatistics statistics() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::uint16_t port_ = 0;
+};
+
+}  // namespace spacs::bridge

@@ -1,0 +1,263 @@
+#include "spacs/bridge/tcp_server.hpp"
+
+#include <array>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+// Boost 1.74's Asio needs <utility> first under C++20 with g++ 12.
+#include <utility>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+
+#include "spacs/offsets/raw_type.hpp"
+#include "tcp_socket.hpp"
+
+namespace spacs::bridge {
+namespace {
+
+namespace asio = boost::asio;
+using internal::IoResult;
+using offsets::load_le;
+using offsets::store_le;
+
+constexpr int kHandshakeTimeoutMs = 2000;
+constexpr int kSendTimeoutMs = 2000;
+// Slots of remote sessions in recordings: above the shm slots.
+constexpr std::uint16_t kRemoteSlotBase = 0x8000;
+
+using Buffer = std::array<std::byte, tcp::kHeaderBytes + tcp::kMaxFramePayload>;
+
+}  // namespace
+
+struct TcpServer::Impl {
+  TcpServerOptions options;
+  TcpServerHandlers handlers;
+  asio::io_context io;
+  asio::ip::tcp::acceptor acceptor{io};
+  std::thread accept_thread;
+  std::atomic<bool> stopping{false};
+  mutable std::mutex mutex;  // sessions and statistics
+  struct Session {
+    std::unique_ptr<asio::ip::tcp::socket> socket;
+    std::thread thread;
+    std::atomic<bool> done{false};
+  };
+  std::list<Session> sessions;
+  TcpServerStatistics stats;
+  std::uint16_t next_slot = 0;
+  std::mt19937_64 nonce_source{std::random_device{}()};
+
+  void accept_loop();
+  void serve(asio::ip::tcp::socket& socket, std::uint16_t slot);
+  void reap_finished();
+  void count(std::uint64_t TcpServerStatistics::*field) {
+    std::lock_guard lock(mutex);
+    ++(stats.*field);
+  }
+};
+
+TcpServer::TcpServer(TcpServerOptions options, TcpServerHandlers handlers) : impl_(std::make_unique<Impl>()) {
+  impl_->options = std::move(options);
+  impl_->handlers = std::move(handlers);
+  const tcp::Endpoint& ep = impl_->options.endpoint;
+  if (!tcp::is_loopback(ep.host) && impl_->options.key.empty()) {
+    throw std::runtime_error("listening on " + ep.host + " (beyond loopback) needs a shared key: --auth-key FILE");
+  }
+  try {
+    const auto address = asio::ip::make_address(ep.host == "localhost" ? "127.0.0.1" : ep.host);
+    const asio::ip::tcp::endpoint endpoint(address, ep.port);
+    impl_->acceptor.open(endpoint.protocol());
+    impl_->acceptor.set_option(asio::ip::tcp::acceptor::reuse_address(true));
+    impl_->acceptor.bind(endpoint);
+    impl_->acceptor.listen();
+    port_ = impl_->acceptor.local_endpoint().port();
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot listen on " + ep.host + ":" + std::to_string(ep.port) + ": " + e.what());
+  }
+  impl_->accept_thread = std::thread([this] { impl_->accept_loop(); });
+}
+
+TcpServer::~TcpServer() { stop(); }
+
+void TcpServer::stop() {
+  if (impl_->stopping.exchange(true)) return;
+  boost::system::error_code ignored;
+  // Closing the acceptor from here ends the blocking accept.
+  ::shutdown(impl_->acceptor.native_handle(), SHUT_RDWR);
+  impl_->acceptor.close(ignored);
+  if (impl_->accept_thread.joinable()) impl_->accept_thread.join();
+  std::lock_guard lock(impl_->mutex);
+  for (Impl::Session& s : impl_->sessions) {
+    ::shutdown(s.socket->native_handle(), SHUT_RDWR);
+  }
+  for (Impl::Session& s : impl_->sessions) {
+    if (s.thread.joinable()) s.thread.join();
+  }
+  impl_->sessions.clear();
+}
+
+TcpServerStatistics TcpServer::statistics() const {
+  std::lock_guard lock(impl_->mutex);
+  TcpServerStatistics s = impl_->stats;
+  s.sessions = 0;
+  for (const Impl::Session& session : impl_->sessions) s.sessions += session.done ? 0u : 1u;
+  return s;
+}
+
+void TcpServer::Impl::reap_finished() {
+  for (auto it = sessions.begin(); it != sessions.end();) {
+    if (it->done) {
+      if (it->thread.joinable()) it->thread.join();
+      it = sessions.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void TcpServer::Impl::accept_loop() {
+  while (!stopping) {
+    auto socket = std::make_unique<asio::ip::tcp::socket>(io);
+    boost::system::error_code ec;
+    acceptor.accept(*socket, ec);
+    if (ec || stopping) continue;
+    internal::prepare_socket(socket->native_handle());
+    std::lock_guard lock(mutex);
+    reap_finished();
+    std::size_t live = 0;
+    for (const Session& s : sessions) live += s.done ? 0u : 1u;
+    if (live >= options.max_clients) {
+      ++stats.refused;
+      Buffer buffer;
+      const std::string text = "too many clients (limit " + std::to_string(options.max_clients) + ")";
+      std::memcpy(buffer.data() + tcp::kHeaderBytes, text.data(), text.size());
+      internal::write_frame(socket->native_handle(), buffer, tcp::FrameType::kError, 0, text.size(), 200);
+      continue;
+    }
+    ++stats.accepted;
+    Session& s = sessions.emplace_back();
+    s.socket = std::move(socket);
+    const std::uint16_t slot = static_cast<std::uint16_t>(kRemoteSlotBase + (next_slot++ & 0x7FFF));
+    s.thread = std::thread([this, &s, slot] {
+      serve(*s.socket, slot);
+      boost::system::error_code ignored;
+      s.socket->close(ignored);
+      s.done = true;
+    });
+  }
+}
+
+void TcpServer::Impl::serve(asio::ip::tcp::socket& socket, std::uint16_t slot) {
+  const NativeSocket fd = socket.native_handle();
+  auto buffer = std::make_unique<Buffer>();
+  std::byte* payload = buffer->data() + tcp::kHeaderBytes;
+  auto refuse = [&](const std::string& text, std::uint64_t TcpServerStatistics::*counter) {
+    count(counter);
+    const std::size_t n = std::min(text.size(), tcp::kMaxFramePayload);
+    std::memcpy(payload, text.data(), n);
+    internal::write_frame(fd, *buffer, tcp::FrameType::kError, 0, n, 200);
+  };
+
+  // Handshake: hello, challenge, auth, welcome.
+  tcp::FrameHeader h;
+  std::string why;
+  if (internal::read_frame(fd, *buffer, h, why, kHandshakeTimeoutMs) != IoResult::kOk ||
+      h.type != tcp::FrameType::kHello || h.payload_bytes < 4) {
+    refuse(why.empty() ? "expected a hello frame" : why, &TcpServerStatistics::bad_frames);
+    return;
+  }
+  const auto role = load_le<std::uint16_t>(payload);
+  const auto name_bytes = load_le<std::uint16_t>(payload + 2);
+  if (role > 1 || name_bytes > tcp::kMaxNameBytes || 4u + name_bytes != h.payload_bytes) {
+    refuse("malformed hello", &TcpServerStatistics::bad_frames);
+    return;
+  }
+  const std::string name(reinterpret_cast<const char*>(payload + 4), name_bytes);
+  std::array<std::byte, tcp::kNonceBytes> nonce{};
+  {
+    std::lock_guard lock(mutex);
+    for (std::size_t i = 0; i < nonce.size(); i += 8) {
+      const std::uint64_t r = nonce_source();
+      std::memcpy(nonce.data() + i, &r, 8);
+    }
+  }
+  payload[0] = std::byte{options.key.empty() ? std::uint8_t{0} : std::uint8_t{1}};
+  std::memcpy(payload + 1, nonce.data(), nonce.size());
+  if (internal::write_frame(fd, *buffer, tcp::FrameType::kChallenge, 0, 1 + nonce.size(), kSendTimeoutMs) !=
+      IoResult::kOk) {
+    return;
+  }
+  if (internal::read_frame(fd, *buffer, h, why, kHandshakeTimeoutMs) != IoResult::kOk ||
+      h.type != tcp::FrameType::kAuth || h.payload_bytes != 32) {
+    refuse(why.empty() ? "expected an auth frame" : why, &TcpServerStatistics::bad_frames);
+    return;
+  }
+  if (!options.key.empty()) {
+    Sha256Digest got{};
+    std::memcpy(got.data(), payload, got.size());
+    if (!digests_equal(got, tcp::auth_mac(options.key, nonce, name))) {
+      refuse("authentication failed (wrong shared key)", &TcpServerStatistics::refused);
+      return;
+    }
+  }
+  if (internal::write_frame(fd, *buffer, tcp::FrameType::kWelcome, 0, 0, kSendTimeoutMs) != IoResult::kOk) return;
+
+  std::uint32_t announced_epoch = 0;
+  const std::string origin_name = "tcp:" + name;
+  const BatchOrigin origin{slot, 0, static_cast<ClientRole>(role), origin_name, &announced_epoch};
+  while (!stopping) {
+    const IoResult r = internal::read_frame(fd, *buffer, h, why, options.idle_timeout_ms);
+    if (r == IoResult::kTimeout) {
+      refuse("idle for " + std::to_string(options.idle_timeout_ms / 1000) + " s: closing", &TcpServerStatistics::refused);
+      return;
+    }
+    if (r != IoResult::kOk) {
+      if (!why.empty()) refuse(why, &TcpServerStatistics::bad_frames);
+      return;
+    }
+    switch (h.type) {
+      case tcp::FrameType::kBatch: {
+        // The reply goes after a 4-byte status: move the batch up in place.
+        std::memmove(payload + 4, payload, h.payload_bytes);
+        const Status status = handlers.batch(std::span(payload + 4, h.payload_bytes), origin);
+        store_le<std::uint32_t>(payload, static_cast<std::uint32_t>(status));
+        count(&TcpServerStatistics::batches);
+        if (internal::write_frame(fd, *buffer, tcp::FrameType::kBatchReply, h.sequence, 4 + h.payload_bytes,
+                                  kSendTimeoutMs) != IoResult::kOk) {
+          return;
+        }
+        break;
+      }
+      case tcp::FrameType::kWait: {
+        if (h.payload_bytes != 10) {
+          refuse("malformed wait frame", &TcpServerStatistics::bad_frames);
+          return;
+        }
+        const auto address = load_le<std::uint16_t>(payload);
+        const auto last = load_le<std::uint32_t>(payload + 2);
+        const auto timeout_ms = load_le<std::uint32_t>(payload + 6);
+        std::uint32_t value = 0;
+        const Status status = handlers.wait(address, last, std::chrono::milliseconds(timeout_ms), value);
+        store_le<std::uint32_t>(payload, static_cast<std::uint32_t>(status));
+        store_le<std::uint32_t>(payload + 4, value);
+        if (internal::write_frame(fd, *buffer, tcp::FrameType::kWaitReply, h.sequence, 8, kSendTimeoutMs) !=
+            IoResult::kOk) {
+          return;
+        }
+        break;
+      }
+      case tcp::FrameType::kPing:
+        if (internal::write_frame(fd, *buffer, tcp::FrameType::kPong, h.sequence, 0, kSendTimeoutMs) != IoResult::kOk) {
+          return;
+        }
+        break;
+      default:
+        refuse("unexpected frame type " + std::to_string(static_cast<int>(h.type)) + " in a session",
+               &TcpServerStatistics::bad_frames);
+        return;
+    }
+  }
+}
+
+}  // namespace spacs::bridge

@@ -1,0 +1,267 @@
+// The tcp transport and server against real daemons: round trips into the
+// same offset space as shm, bad frames rejected without effect, the shared-key
+// authentication, limits, reconnection after a restart, and forwarding.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "daemon_process.hpp"
+#include "spacs/bridge/client.hpp"
+#include "spacs/bridge/tcp_protocol.hpp"
+#include "spacs/offsets/catalog.hpp"
+#include "spacs/offsets/raw_type.hpp"
+
+namespace spacs::bridge {
+namespace {
+
+using offsets::OffsetId;
+using spacs::testing::DaemonProcess;
+using spacs::testing::unique_instance;
+using Clock = std::chrono::steady_clock;
+
+// The port a daemon started with --listen 127.0.0.1:0 chose.
+int port_of(DaemonProcess& d) {
+  const std::regex re("listening for tcp clients on port ([0-9]+)");
+  for (int i = 0; i < 200; ++i) {
+    std::smatch m;
+    const std::string log = d.log();
+    if (std::regex_search(log, m, re)) return std::stoi(m[1]);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ADD_FAILURE() << "no port in: " << d.log();
+  return 0;
+}
+
+std::unique_ptr<FsuipcClient> open_client(const std::string& uri, ClientRole role = ClientRole::kClient) {
+  ConnectOptions options;
+  options.role = role;
+  auto opened = FsuipcClient::open(uri, options);
+  if (!opened.client) ADD_FAILURE() << uri << ": " << opened.message;
+  return std::move(opened.client);
+}
+
+std::string key_file(const std::string& content) {
+  const std::string path = "/tmp/spacs-key-" + std::to_string(::getpid()) + "-" + std::to_string(content.size());
+  std::ofstream(path) << content;
+  ::chmod(path.c_str(), 0600);
+  return path;
+}
+
+// A raw socket to the server, for frames a well-behaved client never sends.
+int raw_connect(int port) {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  EXPECT_EQ(::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  return s;
+}
+
+// Sends `frame` and returns the server's reply type (or 0 when it just closed).
+int send_raw_and_read_reply(int port, const std::vector<std::byte>& frame) {
+  const int s = raw_connect(port);
+  ::send(s, frame.data(), frame.size(), MSG_NOSIGNAL);
+  std::array<std::byte, tcp::kHeaderBytes> head{};
+  timeval tv{2, 0};
+  ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  const ssize_t n = ::recv(s, head.data(), head.size(), MSG_WAITALL);
+  ::close(s);
+  if (n != static_cast<ssize_t>(head.size())) return 0;
+  return offsets::load_le<std::uint16_t>(head.data() + 6);
+}
+
+std::vector<std::byte> frame(tcp::FrameType type, std::uint32_t payload_bytes, std::size_t actual_payload = 0) {
+  std::vector<std::byte> f(tcp::kHeaderBytes + actual_payload);
+  tcp::encode_header({type, payload_bytes, 1}, f.data());
+  return f;
+}
+
+class TcpTest : public ::testing::Test {
+ protected:
+  DaemonProcess daemon_{unique_instance("tcp"), true, {"--listen", "127.0.0.1:0", "--tcp-idle-timeout", "2"}};
+  int port_ = port_of(daemon_);
+  std::string uri_ = "tcp://127.0.0.1:" + std::to_string(port_);
+};
+
+TEST_F(TcpTest, RemoteClientSharesTheDaemonsOffsetSpace) {
+  auto remote = open_client(uri_);
+  auto local = open_client(daemon_.uri(), ClientRole::kSimulator);
+  ASSERT_TRUE(remote && local);
+  EXPECT_EQ(remote->fs_version(), 7u);
+  local->write(OffsetId::kIndicatedAirspeed, 150.0);
+  ASSERT_EQ(local->process(), Status::kOk);
+  const std::uint32_t marker = 0x5EC2E7;
+  double ias_mps = 0;
+  remote->read(OffsetId::kIndicatedAirspeed, ias_mps);
+  remote->write(0x4000, 4, &marker);
+  ASSERT_EQ(remote->process(), Status::kOk);
+  EXPECT_NEAR(ias_mps, 150.0, 0.01);
+  std::uint32_t seen = 0;
+  local->read(0x4000, 4, &seen);
+  ASSERT_EQ(local->process(), Status::kOk);
+  EXPECT_EQ(seen, marker);
+}
+
+TEST_F(TcpTest, MalformedBatchComesBackAsDataAndChangesNothing) {
+  auto remote = open_client(uri_);
+  ASSERT_TRUE(remote);
+  const std::uint32_t value = 0xBAD;
+  remote->write(0x4100, 4, &value);
+  remote->write(0xFFFF, 4, &value);
+  EXPECT_EQ(remote->process(), Status::kData);
+  std::uint32_t seen = 1;
+  remote->read(0x4100, 4, &seen);
+  ASSERT_EQ(remote->process(), Status::kOk);
+  EXPECT_EQ(seen, 0u);
+}
+
+TEST_F(TcpTest, BadFramesEndTheSessionWithAnErrorAndApplyNothing) {
+  constexpr int kError = static_cast<int>(tcp::FrameType::kError);
+  std::vector<std::byte> bad_magic = frame(tcp::FrameType::kHello, 0);
+  bad_magic[0] = std::byte{'X'};
+  EXPECT_EQ(send_raw_and_read_reply(port_, bad_magic), kError);
+  // A header announcing a payload beyond the limit.
+  EXPECT_EQ(send_raw_and_read_reply(port_, frame(tcp::FrameType::kHello, 100'000'000)), kError);
+  // A batch before the handshake.
+  EXPECT_EQ(send_raw_and_read_reply(port_, frame(tcp::FrameType::kBatch, 4, 4)), kError);
+  std::vector<std::byte> version = frame(tcp::FrameType::kHello, 0);
+  version[4] = std::byte{9};
+  EXPECT_EQ(send_raw_and_read_reply(port_, version), kError);
+  daemon_.signal(SIGUSR1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_NE(daemon_.log().find("4 bad frames"), std::string::npos) << daemon_.log();
+}
+
+TEST_F(TcpTest, DoorbellWaitsCrossTheNetwork) {
+  auto remote = open_client(uri_);
+  auto sim = open_client(daemon_.uri(), ClientRole::kSimulator);
+  ASSERT_TRUE(remote && sim);
+  std::thread ring([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    sim->write(OffsetId::kSpacsLockstepFrame, 9.0);
+    sim->process();
+  });
+  std::uint32_t now = 0;
+  EXPECT_EQ(remote->wait_doorbell(0x66D8, 0, std::chrono::seconds(2), now), Status::kOk);
+  EXPECT_EQ(now, 9u);
+  ring.join();
+  EXPECT_EQ(remote->wait_doorbell(0x66D8, 9, std::chrono::milliseconds(50), now), Status::kTimeout);
+}
+
+TEST_F(TcpTest, IdleSessionIsClosedAndTheClientReconnects) {
+  auto remote = open_client(uri_);
+  ASSERT_TRUE(remote);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const auto t0 = Clock::now();
+  Status status = Status::kSendMsg;
+  while (status != Status::kOk && Clock::now() - t0 < std::chrono::seconds(3)) {
+    std::uint32_t v = 0;
+    remote->read(0x3304, 4, &v);
+    status = remote->process();
+    if (status != Status::kOk) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(status, Status::kOk);
+}
+
+TEST(TcpRestartTest, ClientReconnectsWhenTheBridgeRestartsOnTheSamePort) {
+  const std::string instance = unique_instance("tcprestart");
+  auto first = std::make_unique<DaemonProcess>(instance, true, std::vector<std::string>{"--listen", "127.0.0.1:0"});
+  const int port = port_of(*first);
+  auto remote = open_client("tcp://127.0.0.1:" + std::to_string(port));
+  ASSERT_TRUE(remote);
+  first->signal(SIGTERM);
+  first->wait();
+  std::uint32_t v = 0;
+  remote->read(0x3304, 4, &v);
+  EXPECT_NE(remote->process(), Status::kOk);  // the host is gone
+  DaemonProcess second(instance, true, {"--listen", "127.0.0.1:" + std::to_string(port)});
+  const auto t0 = Clock::now();
+  Status status = Status::kSendMsg;
+  while (status != Status::kOk && Clock::now() - t0 < std::chrono::seconds(5)) {
+    remote->read(0x3304, 4, &v);
+    status = remote->process();
+    if (status != Status::kOk) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(status, Status::kOk);
+  EXPECT_EQ(v, 0x39800001u);
+}
+
+TEST(TcpAuthTest, SharedKeyIsRequiredAndChecked) {
+  const std::string good = key_file("correct horse battery staple");
+  const std::string bad = key_file("a wrong key of some length");
+  DaemonProcess daemon(unique_instance("tcpauth"), true, {"--listen", "127.0.0.1:0", "--auth-key", good});
+  const std::string uri = "tcp://127.0.0.1:" + std::to_string(port_of(daemon));
+  auto none = FsuipcClient::open(uri, {});
+  EXPECT_EQ(none.status, Status::kNoFs);
+  EXPECT_NE(none.message.find("requires a shared key"), std::string::npos) << none.message;
+  auto wrong = FsuipcClient::open(uri + "?key=" + bad, {});
+  EXPECT_EQ(wrong.status, Status::kNoFs);
+  EXPECT_NE(wrong.message.find("authentication failed"), std::string::npos) << wrong.message;
+  auto right = FsuipcClient::open(uri + "?key=" + good, {});
+  EXPECT_TRUE(right.client) << right.message;
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
+}
+
+TEST(TcpAuthTest, ListeningBeyondLoopbackNeedsAKey) {
+  DaemonProcess daemon(unique_instance("tcpopen"), false, {"--listen", "0.0.0.0:0"});
+  EXPECT_EQ(daemon.wait(), 2);
+  EXPECT_NE(daemon.log().find("beyond loopback) needs a shared key"), std::string::npos) << daemon.log();
+}
+
+TEST(TcpAuthTest, KeyFileReadableByOthersIsRefused) {
+  const std::string path = key_file("correct horse battery staple");
+  ::chmod(path.c_str(), 0644);
+  auto opened = open_connection("tcp://127.0.0.1:1?key=" + path, {});
+  EXPECT_NE(opened.message.find("readable by other users"), std::string::npos) << opened.message;
+  std::remove(path.c_str());
+}
+
+TEST(TcpLimitTest, ClientsBeyondTheLimitAreRefused) {
+  DaemonProcess daemon(unique_instance("tcplimit"), true, {"--listen", "127.0.0.1:0", "--max-tcp-clients", "2"});
+  const std::string uri = "tcp://127.0.0.1:" + std::to_string(port_of(daemon));
+  auto a = open_client(uri), b = open_client(uri);
+  ASSERT_TRUE(a && b);
+  ConnectOptions quick;
+  quick.open_timeout = std::chrono::milliseconds(200);
+  auto c = FsuipcClient::open(uri, quick);
+  EXPECT_FALSE(c.client);
+  EXPECT_NE(c.message.find("too many clients (limit 2)"), std::string::npos) << c.message;
+}
+
+TEST(TcpUpstreamTest, ForwardingBridgeServesItsClientsFromTheUpstreamSpace) {
+  DaemonProcess upstream(unique_instance("up"), true, {"--listen", "127.0.0.1:0"});
+  const std::string upstream_uri = "tcp://127.0.0.1:" + std::to_string(port_of(upstream));
+  DaemonProcess forwarder(unique_instance("fwd"), true, {"--upstream", upstream_uri});
+  // The plant writes through the forwarder, with its simulator role intact.
+  auto plant = open_client(forwarder.uri(), ClientRole::kSimulator);
+  auto controller = open_client(upstream.uri());
+  ASSERT_TRUE(plant && controller);
+  plant->write(OffsetId::kIndicatedAirspeed, 120.0);
+  ASSERT_EQ(plant->process(), Status::kOk);
+  double ias_mps = 0;
+  controller->read(OffsetId::kIndicatedAirspeed, ias_mps);
+  ASSERT_EQ(controller->process(), Status::kOk);
+  EXPECT_NEAR(ias_mps, 120.0, 0.01);
+  // Doorbells are read upstream too.
+  std::thread ring([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    controller->write(OffsetId::kSpacsLockstepAck, 4.0);
+    controller->process();
+  });
+  std::uint32_t now = 0;
+  EXPECT_EQ(plant->wait_doorbell(0x66DC, 0, std::chrono::seconds(2), now), Status::kOk);
+  EXPECT_EQ(now, 4u);
+  ring.join();
+}
+
+}  // namespace
+}  // namespace spacs::bridge
