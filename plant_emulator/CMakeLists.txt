@@ -31,7 +31,31 @@ target_compile_features(spacs_plant PUBLIC cxx_std_20)
 target_compile_definitions(spacs_plant PRIVATE SPACS_SOURCE_DIR="${SPACS_SOURCE_DATA_DIR}")
 spacs_target_warnings(spacs_plant)
 
-install(TARGETS spacs_plant EXPORT spacsTargets)
+add_library(spacs_plant_sim
+  src/disturbances.cpp
+  src/pilot.cpp
+  src/scenario.cpp
+  src/sensors.cpp
+  src/simulator.cpp
+  src/truth_log.cpp)
+add_library(spacs::plant_sim ALIAS spacs_plant_sim)
+set_target_properties(spacs_plant_sim PROPERTIES EXPORT_NAME plant_sim OUTPUT_NAME spacs_plant_sim)
+target_include_directories(spacs_plant_sim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(spacs_plant_sim
+  PUBLIC spacs::plant spacs::bridge
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+spacs_target_warnings(spacs_plant_sim)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
+  add_executable(spacs-plant app/main.cpp app/queries.cpp app/run.cpp)
+  target_link_libraries(spacs-plant PRIVATE spacs::plant_sim spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json)
+  spacs_target_warnings(spacs-plant)
+  install(TARGETS spacs-plant RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+install(TARGETS spacs_plant spacs_plant_sim EXPORT spacsTargets)
 install(DIRECTORY include/spacs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # The installed package's spacs::plant needs Eigen; spacsConfig.cmake includes this file.
 install(FILES spacsPlantDeps.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spacs)

@@ -19,14 +19,10 @@ std::string json_type_name(const nlohmann::json& j) {
   }
 }
 
-JsonNode load_json_file(const std::filesystem::path& file, const std::string& display_name) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw DataFileError(display_name + ": cannot open the file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
+JsonNode parse_json_text(std::string_view text, const std::string& display_name) {
   auto doc = std::make_shared<nlohmann::json>();
   try {
-    *doc = nlohmann::json::parse(text.str());
+    *doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw DataFileError(display_name + ": invalid JSON: " + e.what());
   }
@@ -34,6 +30,14 @@ JsonNode load_json_file(const std::filesystem::path& file, const std::string& di
   JsonNode node(std::move(doc), root, display_name, "");
   node.expect_object();
   return node;
+}
+
+JsonNode load_json_file(const std::filesystem::path& file, const std::string& display_name) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw DataFileError(display_name + ": cannot open the file for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_json_text(text.str(), display_name);
 }
 
 JsonNode load_json_file(const std::filesystem::path& file) { return load_json_file(file, file.string()); }

@@ -194,6 +194,8 @@ class JsonNode {
   std::string path_;
 };
 
+// Parses `text`; `display_name` is how errors name the source.
+JsonNode parse_json_text(std::string_view text, const std::string& display_name);
 // Reads and parses `file`; `display_name` is how errors name it.
 JsonNode load_json_file(const std::filesystem::path& file, const std::string& display_name);
 JsonNode load_json_file(const std::filesystem::path& file);

@@ -6,3 +6,17 @@ spacs_add_gtest(plant_model_test
           loader_test.cpp trim_test.cpp
   LIBS spacs::plant nlohmann_json::nlohmann_json)
 target_compile_definitions(plant_model_test PRIVATE SPACS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+
+spacs_add_gtest(plant_sim_test
+  SOURCES simulator_test.cpp sim_components_test.cpp
+  LIBS spacs::plant_sim)
+target_compile_definitions(plant_sim_test PRIVATE SPACS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+
+spacs_add_gtest(plant_process_test
+  SOURCES plant_process_test.cpp
+  LIBS spacs::bridge nlohmann_json::nlohmann_json
+  LABELS integration)
+target_compile_definitions(plant_process_test PRIVATE
+  SPACS_PLANT_EXE="$<TARGET_FILE:spacs-plant>" SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>"
+  SPACS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+add_dependencies(plant_process_test spacs-plant spacs-bridge)

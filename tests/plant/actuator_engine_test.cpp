@@ -22,7 +22,7 @@ ActuatorParameters surface() {
   return p;
 }
 
-TEST(ActuatorTest, SmallStepIsFirstOrder) {
+TEST(PlantActuatorTest, SmallStepIsFirstOrder) {
   // 1 deg: the initial rate 20 deg/s is below the 60 deg/s limit, so
   // delta(t) = 1 - exp(-t / tau) at every frame.
   const ActuatorParameters p = surface();
@@ -34,7 +34,7 @@ TEST(ActuatorTest, SmallStepIsFirstOrder) {
   }
 }
 
-TEST(ActuatorTest, LargeStepIsRateLimitedThenFirstOrder) {
+TEST(PlantActuatorTest, LargeStepIsRateLimitedThenFirstOrder) {
   // 20 deg: the lag would start at 400 deg/s; the surface moves at exactly
   // 60 deg/s until the lag's own rate falls below it ((20 - d) / tau < 60,
   // i.e. d > 17 deg), then converges exponentially.
@@ -56,7 +56,7 @@ TEST(ActuatorTest, LargeStepIsRateLimitedThenFirstOrder) {
   EXPECT_NEAR(d, 20.0 * kDegToRad, 1e-9);
 }
 
-TEST(ActuatorTest, PositionLimitHolds) {
+TEST(PlantActuatorTest, PositionLimitHolds) {
   const ActuatorParameters p = surface();
   double d = 0.0;
   for (int k = 0; k < 2000; ++k) {
@@ -88,7 +88,7 @@ double spool(const PropulsionModel& engine, double power_pct, double throttle, d
   return power_pct;
 }
 
-TEST(EngineTest, Su30EngineLagIsThePapersFirstOrderLag) {
+TEST(PlantEngineTest, Su30EngineLagIsThePapersFirstOrderLag) {
   // Section 3.2: tau dP/dt + P = 100 throttle; tau from the data file.
   const AircraftModel m = AircraftModel::load("su30mka");
   const auto& engine = dynamic_cast<const LagEngine&>(m.propulsion_model());
@@ -98,7 +98,7 @@ TEST(EngineTest, Su30EngineLagIsThePapersFirstOrderLag) {
   }
 }
 
-TEST(EngineTest, Su30ThrustFallsWithDensityAndRisesWithMach) {
+TEST(PlantEngineTest, Su30ThrustFallsWithDensityAndRisesWithMach) {
   const AircraftModel m = AircraftModel::load("su30mka");
   const auto& engine = dynamic_cast<const LagEngine&>(m.propulsion_model());
   const auto thrust = [&](double sigma, double mach) {
@@ -115,7 +115,7 @@ TEST(EngineTest, Su30ThrustFallsWithDensityAndRisesWithMach) {
   EXPECT_NEAR(thrust(1.0, 0.8), sl * (1.0 + engine.parameters().mach_factor * 0.8), 1e-6);
 }
 
-TEST(EngineTest, F16CoreLagBelowMilitaryPower) {
+TEST(PlantEngineTest, F16CoreLagBelowMilitaryPower) {
   // POW from 20 % toward TGEAR(0.5) = 32.47 %: RTAU(12.47) = 1/s, so
   // POW(t) = 32.47 - 12.47 exp(-t).
   const AircraftModel m = AircraftModel::load("f16");
@@ -127,7 +127,7 @@ TEST(EngineTest, F16CoreLagBelowMilitaryPower) {
   }
 }
 
-TEST(EngineTest, F16AfterburnerEntryGoesThroughSixtyPercentFirst) {
+TEST(PlantEngineTest, F16AfterburnerEntryGoesThroughSixtyPercentFirst) {
   // Full throttle from 40 %: below 50 % the core heads for 60 % at
   // RTAU(60 - P) = 1/s, reaching 50 % at t = ln 2; above 50 % it heads for
   // 100 % at 5/s: P(t) = 100 - 50 exp(-5 (t - ln 2)).
@@ -140,7 +140,7 @@ TEST(EngineTest, F16AfterburnerEntryGoesThroughSixtyPercentFirst) {
   }
 }
 
-TEST(EngineTest, F16ThrustTablesAtTheirNodes) {
+TEST(PlantEngineTest, F16ThrustTablesAtTheirNodes) {
   // At table nodes the interpolation returns the tabulated value: sea level,
   // Mach 0: idle 1060, military 12680, max 20000 lbf (POW 0, 50, 100).
   const AircraftModel m = AircraftModel::load("f16");

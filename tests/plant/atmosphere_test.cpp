@@ -14,7 +14,7 @@ struct Row {
   double h_m, t_k, p_pa, rho;
 };
 
-TEST(AtmosphereTest, MatchesTheStandardTable) {
+TEST(PlantAtmosphereTest, MatchesTheStandardTable) {
   // ICAO Doc 7488 / US Standard Atmosphere 1976, geopotential altitude.
   const Row table[] = {{0.0, 288.15, 101325.0, 1.2250},
                        {5000.0, 255.65, 54019.9, 0.73612},
@@ -31,7 +31,7 @@ TEST(AtmosphereTest, MatchesTheStandardTable) {
   EXPECT_NEAR(isa(11000.0).speed_of_sound_mps, 295.070, 1e-3);
 }
 
-TEST(AtmosphereTest, StratosphereIsIsothermalAndExponential) {
+TEST(PlantAtmosphereTest, StratosphereIsIsothermalAndExponential) {
   // p(h) = p(11 km) exp(-g (h - 11 km) / (R T)) between 11 and 20 km.
   const AtmosphereOutputs base = isa(11000.0);
   const AtmosphereOutputs a = isa(16000.0);
@@ -41,7 +41,7 @@ TEST(AtmosphereTest, StratosphereIsIsothermalAndExponential) {
               1e-9 * a.pressure_pa);
 }
 
-TEST(AtmosphereTest, StevensLewisAdcIsTheModelsOwn) {
+TEST(PlantAtmosphereTest, StevensLewisAdcIsTheModelsOwn) {
   // adc.f: RHO = 0.002377 (1 - 0.703e-5 h)^4.14, T = 519 (1 - 0.703e-5 h) R, 390 R above 35,000 ft.
   const Atmosphere adc(AtmosphereKind::kStevensLewisAdc);
   const double h_ft = 10000.0;
@@ -52,7 +52,7 @@ TEST(AtmosphereTest, StevensLewisAdcIsTheModelsOwn) {
   EXPECT_NEAR(adc.evaluate({40000.0 * units::kFtToM}).temperature_k, 390.0 * units::kRankineToKelvin, 1e-12);
 }
 
-TEST(AtmosphereTest, CalibratedAirspeedEqualsTrueAirspeedAtSeaLevel) {
+TEST(PlantAtmosphereTest, CalibratedAirspeedEqualsTrueAirspeedAtSeaLevel) {
   // At ISA sea level the impact pressure converts back to the true airspeed,
   // subsonic and supersonic alike.
   const AtmosphereOutputs sl = isa(0.0);
@@ -61,7 +61,7 @@ TEST(AtmosphereTest, CalibratedAirspeedEqualsTrueAirspeedAtSeaLevel) {
   }
 }
 
-TEST(AtmosphereTest, CalibratedAirspeedAloftLiesAboveTheEquivalentAirspeed) {
+TEST(PlantAtmosphereTest, CalibratedAirspeedAloftLiesAboveTheEquivalentAirspeed) {
   // Low Mach: CAS = EAS = TAS sqrt(rho / rho0) to the compressibility
   // correction, which makes CAS slightly larger (0.3 % at Mach 0.25, 5 km).
   const AtmosphereOutputs a = isa(5000.0);
@@ -72,7 +72,7 @@ TEST(AtmosphereTest, CalibratedAirspeedAloftLiesAboveTheEquivalentAirspeed) {
   EXPECT_LT(cas, 1.005 * eas);
 }
 
-TEST(AtmosphereTest, ImpactPressureIsContinuousThroughMachOne) {
+TEST(PlantAtmosphereTest, ImpactPressureIsContinuousThroughMachOne) {
   EXPECT_NEAR(impact_pressure_pa(1.0 - 1e-9, 1.0), impact_pressure_pa(1.0, 1.0), 1e-7);
   // Incompressible limit: qc -> rho V^2 / 2 = gamma p M^2 / 2.
   EXPECT_NEAR(impact_pressure_pa(0.01, 1.0), 0.7 * 0.01 * 0.01, 1e-8);

@@ -60,7 +60,7 @@ void expect_relative(double actual, double expected, const char* what) {
   EXPECT_NEAR(actual, expected, 1.0e-6 * std::fabs(expected)) << what;
 }
 
-TEST(F16Test, ReproducesThePublishedCheckCase) {
+TEST(PlantF16Test, ReproducesThePublishedCheckCase) {
   const AircraftModel model = AircraftModel::load("f16", at_xcg(0.4));
   const WindAxisState d = wind_axis_rates(model, check_state_si(), check_controls());
   const CheckCase book;
@@ -83,7 +83,7 @@ TEST(F16Test, ReproducesThePublishedCheckCase) {
 // Regression guard for the moment constants: the exact constants of the
 // inertia differ from the rounded ones in the 4th digit of p-dot, which the
 // check case resolves; a model built with exact constants must miss it.
-TEST(F16Test, CheckCaseNeedsTheRoundedMomentConstants) {
+TEST(PlantF16Test, CheckCaseNeedsTheRoundedMomentConstants) {
   const AircraftModel model = AircraftModel::load("f16", at_xcg(0.4));
   Dispersion tiny;
   tiny.ixx = 1.0 + 1e-15;  // forces the exact constants of (almost) the same inertia
@@ -92,7 +92,7 @@ TEST(F16Test, CheckCaseNeedsTheRoundedMomentConstants) {
   EXPECT_GT(std::fabs(d.p_radps - CheckCase{}.p), 1.0e-4 * std::fabs(CheckCase{}.p));
 }
 
-TEST(F16Test, XcgShiftMovesThePitchingMomentByTheNormalForce) {
+TEST(PlantF16Test, XcgShiftMovesThePitchingMomentByTheNormalForce) {
   // Cm(xcg) = Cm(xcgr) + CZ (xcgr - xcg): moving the c.g. aft (larger xcg) with
   // lift (CZ < 0) adds a nose-up moment.
   const AircraftModel a = AircraftModel::load("f16", at_xcg(0.35));
@@ -109,7 +109,7 @@ TEST(F16Test, XcgShiftMovesThePitchingMomentByTheNormalForce) {
   EXPECT_GT(fb.m_B_nm.y(), fa.m_B_nm.y());
 }
 
-TEST(F16Test, SplitSurfacesEnterAsTheirSymmetricParts) {
+TEST(PlantF16Test, SplitSurfacesEnterAsTheirSymmetricParts) {
   // No differential-tail data in TP-1538: only (dLE + dRE)/2 and (dRA - dLA)/2 matter.
   const AircraftModel model = AircraftModel::load("f16");
   FlightCondition fc;

@@ -17,7 +17,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-class LoaderTest : public ::testing::Test {
+class PlantLoaderTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() /
@@ -48,23 +48,23 @@ class LoaderTest : public ::testing::Test {
   nlohmann::json su30_;
 };
 
-TEST_F(LoaderTest, BothAircraftLoadByName) {
+TEST_F(PlantLoaderTest, BothAircraftLoadByName) {
   EXPECT_EQ(AircraftModel::load("su30mka").name(), "su30mka");
   EXPECT_EQ(AircraftModel::load("f16").name(), "f16");
   EXPECT_THAT(AircraftModel::load("f16").source_file().string(), HasSubstr("plant_emulator/aircraft/f16.json"));
 }
 
-TEST_F(LoaderTest, AWrongTypeNamesFileFieldAndProblem) {
+TEST_F(PlantLoaderTest, AWrongTypeNamesFileFieldAndProblem) {
   su30_["aero"]["cz"]["alpha"] = "-3.5";
   EXPECT_EQ(load_error(write(su30_)), "su30mka.json: aero.cz.alpha: expected a number, got string");
 }
 
-TEST_F(LoaderTest, AMissingFieldIsNamed) {
+TEST_F(PlantLoaderTest, AMissingFieldIsNamed) {
   su30_["mass"].erase("ixx_kgm2");
   EXPECT_EQ(load_error(write(su30_)), "su30mka.json: mass.ixx_kgm2: missing (required)");
 }
 
-TEST_F(LoaderTest, ATypoIsCaught) {
+TEST_F(PlantLoaderTest, ATypoIsCaught) {
   su30_["aero"]["cm"]["elevatr"] = -0.5;
   EXPECT_THAT(load_error(write(su30_)), HasSubstr("su30mka.json: aero.cm.elevatr: unknown coefficient"));
   nlohmann::json j = su30_;
@@ -73,24 +73,24 @@ TEST_F(LoaderTest, ATypoIsCaught) {
   EXPECT_THAT(load_error(write(j)), HasSubstr("su30mka.json: engine.time_constant: unknown key"));
 }
 
-TEST_F(LoaderTest, NonPhysicalValuesAreRefused) {
+TEST_F(PlantLoaderTest, NonPhysicalValuesAreRefused) {
   su30_["mass"]["iyy_kgm2"] = -230000.0;
   EXPECT_THAT(load_error(write(su30_)), HasSubstr("su30mka.json: mass.iyy_kgm2: must be positive"));
 }
 
-TEST_F(LoaderTest, AReplacementMustBeTheValueFlown) {
+TEST_F(PlantLoaderTest, AReplacementMustBeTheValueFlown) {
   su30_["aero"]["cm"]["elevator"] = -0.6;
   EXPECT_THAT(load_error(write(su30_)),
               HasSubstr("value: differs from the value flown, aero.cm.elevator = -0.6"));
 }
 
-TEST_F(LoaderTest, InvalidJsonSaysSo) {
+TEST_F(PlantLoaderTest, InvalidJsonSaysSo) {
   const auto path = dir_ / "broken.json";
   std::ofstream(path) << "{ \"name\": \"x\", ";
   EXPECT_THAT(load_error(path.string()), HasSubstr("broken.json: invalid JSON"));
 }
 
-TEST_F(LoaderTest, AnUnknownAircraftListsTheAvailableOnes) {
+TEST_F(PlantLoaderTest, AnUnknownAircraftListsTheAvailableOnes) {
   const std::string e = [] {
     try {
       AircraftModel::load("su27");
@@ -104,13 +104,13 @@ TEST_F(LoaderTest, AnUnknownAircraftListsTheAvailableOnes) {
   EXPECT_THAT(e, HasSubstr("f16"));
 }
 
-TEST_F(LoaderTest, AnUnknownMassOptionIsNamed) {
+TEST_F(PlantLoaderTest, AnUnknownMassOptionIsNamed) {
   LoadOptions o;
   o.mass_option = "heavy";
   EXPECT_THROW(AircraftModel::load("su30mka", o), std::runtime_error);
 }
 
-TEST_F(LoaderTest, DataRootComesFromTheEnvironmentFirst) {
+TEST_F(PlantLoaderTest, DataRootComesFromTheEnvironmentFirst) {
   const auto root = dir_ / "root";
   std::filesystem::create_directories(root / "plant_emulator" / "aircraft");
   nlohmann::json j = su30_;

@@ -59,7 +59,7 @@ Eigen::Vector3d angular_momentum_N(const MassProperties& m, const AircraftState&
   return x.body.q_NB * (m.inertia_B_kgm2() * x.body.w_NB_B + m.h_engine_B_kgm2ps);
 }
 
-TEST(RigidBodyTest, ZeroForcesConserveEnergyAndAngularMomentum) {
+TEST(PlantRigidBodyTest, ZeroForcesConserveEnergyAndAngularMomentum) {
   MassProperties mass = asymmetric_body();
   mass.h_engine_B_kgm2ps = Eigen::Vector3d(2000.0, 0.0, 0.0);  // a spinning rotor does no work
   const AircraftModel m = free_body(mass, 0.0);
@@ -82,7 +82,7 @@ TEST(RigidBodyTest, ZeroForcesConserveEnergyAndAngularMomentum) {
   EXPECT_NEAR(0.5 * mass.mass_kg * x1.body.v_NB_B.squaredNorm(), ke0, 1e-12 * ke0);
 }
 
-TEST(RigidBodyTest, TorqueFreePrecessionMatchesTheAnalyticSolution) {
+TEST(PlantRigidBodyTest, TorqueFreePrecessionMatchesTheAnalyticSolution) {
   // Axisymmetric about body z (I1 = Ixx = Iyy, I3 = Izz). Euler's equations give
   //   wx = w_perp cos(lambda t), wy = w_perp sin(lambda t), wz = w3,
   //   lambda = (I3 - I1) w3 / I1,
@@ -114,7 +114,7 @@ TEST(RigidBodyTest, TorqueFreePrecessionMatchesTheAnalyticSolution) {
   }
 }
 
-TEST(RigidBodyTest, QuaternionNormHoldsWithoutRenormalisation) {
+TEST(PlantRigidBodyTest, QuaternionNormHoldsWithoutRenormalisation) {
   // q' = 1/2 q (x) w is norm-preserving; RK4 keeps |q| = 1 to round-off for a
   // fast tumble over 60 s without the renormalisation the sim loop applies.
   const AircraftModel m = free_body(asymmetric_body(), 0.0);
@@ -124,7 +124,7 @@ TEST(RigidBodyTest, QuaternionNormHoldsWithoutRenormalisation) {
   EXPECT_NEAR(x.body.q_NB.coeffs().norm(), 1.0, 1e-10);
 }
 
-TEST(RigidBodyTest, FreeFallIsAParabolaWhateverTheBodyDoes) {
+TEST(PlantRigidBodyTest, FreeFallIsAParabolaWhateverTheBodyDoes) {
   // p(t) = p0 + v0 t + g t^2 / 2 in N, even while B tumbles (gravity enters B
   // through R_NB, the velocity through w x v): RK4 is exact on a quadratic.
   const double g = 9.80665;
@@ -141,7 +141,7 @@ TEST(RigidBodyTest, FreeFallIsAParabolaWhateverTheBodyDoes) {
   EXPECT_LT((x1.body.q_NB * x1.body.v_NB_B - (v0_N + Eigen::Vector3d(0.0, 0.0, g * t))).norm(), 1e-9);
 }
 
-TEST(RigidBodyTest, MomentConstantsInvertTheInertiaTensor) {
+TEST(PlantRigidBodyTest, MomentConstantsInvertTheInertiaTensor) {
   // c3, c4, c7, c9 are the entries of I^-1 (Stevens & Lewis): check against Eigen's inverse.
   const MassProperties mass = asymmetric_body();
   const MomentConstants c = MomentConstants::from_inertia(mass);
@@ -157,7 +157,7 @@ TEST(RigidBodyTest, MomentConstantsInvertTheInertiaTensor) {
   EXPECT_LT((angular_acceleration_B(c, w, moment, Eigen::Vector3d::Zero()) - expected).norm(), 1e-15);
 }
 
-TEST(RigidBodyTest, EulerAnglesRoundTrip) {
+TEST(PlantRigidBodyTest, EulerAnglesRoundTrip) {
   for (double phi : {-3.0, -1.0, 0.0, 0.5, 2.9}) {
     for (double theta : {-1.5, -0.3, 0.0, 1.2}) {
       for (double psi : {-3.1, 0.0, 1.0, 3.0}) {

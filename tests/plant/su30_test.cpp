@@ -40,7 +40,7 @@ const AircraftModel& su30() {
 
 const AppendixAero& su30_aero() { return dynamic_cast<const AppendixAero&>(su30().aero_model()); }
 
-TEST(Su30Test, LoadsTable1) {
+TEST(PlantSu30Test, LoadsTable1) {
   const AircraftModel& m = su30();
   EXPECT_EQ(m.mass_properties().mass_kg, 24900.0);
   EXPECT_EQ(m.mass_properties().ixx_kgm2, 29000.0);
@@ -64,7 +64,7 @@ TEST(Su30Test, LoadsTable1) {
   EXPECT_NEAR(out.thrust_n / (24900.0 * units::kStandardGravityMps2), 0.86, 1e-4);
 }
 
-TEST(Su30Test, EveryDepartureFromTable4IsListedWithItsReason) {
+TEST(PlantSu30Test, EveryDepartureFromTable4IsListedWithItsReason) {
   const auto& terms = appendix_terms();
   const auto& k = su30_aero().parameters().k;
   std::map<std::string, const CoefficientReplacement*> listed;
@@ -107,7 +107,7 @@ std::pair<double, double> lift_drag(double alpha_rad) {
   return {-cz * std::cos(alpha_rad) + cx * std::sin(alpha_rad), -cx * std::cos(alpha_rad) - cz * std::sin(alpha_rad)};
 }
 
-TEST(Su30Test, LiftPeaksBetween20And35DegreesAndFallsBeyond) {
+TEST(PlantSu30Test, LiftPeaksBetween20And35DegreesAndFallsBeyond) {
   double cl_max = -1.0;
   double alpha_at_max = 0.0;
   for (double a_deg = 0.0; a_deg <= 90.0; a_deg += 0.1) {
@@ -134,7 +134,7 @@ TEST(Su30Test, LiftPeaksBetween20And35DegreesAndFallsBeyond) {
   EXPECT_NEAR(lift_drag(90.0 * kDegToRad).second, su30_aero().parameters().post_stall.normal_force_max, 0.05);
 }
 
-TEST(Su30Test, DefinedAndFiniteToNinetyDegrees) {
+TEST(PlantSu30Test, DefinedAndFiniteToNinetyDegrees) {
   for (double a_deg = -90.0; a_deg <= 180.0; a_deg += 0.5) {
     AeroInputs in;
     in.airspeed_mps = 60.0;
@@ -159,7 +159,7 @@ double cm(double alpha_rad, double elevator_rad) {
   return su30().forces_moments(fc, c).coefficients[4];
 }
 
-TEST(Su30Test, StabilatorKeepsAuthorityForTheCobraAndItsRecovery) {
+TEST(PlantSu30Test, StabilatorKeepsAuthorityForTheCobraAndItsRecovery) {
   const double full = su30().actuator(Surface::kLeftElevator).limit_rad;
   // Fully aft (trailing edge up): nose-up moment up to alpha 45 deg, so the
   // Cobra can reach it (paper section 6.2: alpha up to 57.8 deg).
@@ -175,7 +175,7 @@ TEST(Su30Test, StabilatorKeepsAuthorityForTheCobraAndItsRecovery) {
   }
 }
 
-TEST(Su30Test, PaperInitialConditionAtMach088IsATrim) {
+TEST(PlantSu30Test, PaperInitialConditionAtMach088IsATrim) {
   // Section 6.2: wings-level steady flight at 5 km, Mach 0.88; alpha0 = 0.70 deg,
   // elevators -1.29 deg. Cz0 and Cm0 were fitted to it (replacements); the trim
   // solver must find it from scratch.
@@ -185,7 +185,7 @@ TEST(Su30Test, PaperInitialConditionAtMach088IsATrim) {
   EXPECT_NEAR(t.surfaces.elevator_rad * kRadToDeg, -1.29, 0.01);
 }
 
-TEST(Su30Test, ControlsHaveTheirPhysicalSigns) {
+TEST(PlantSu30Test, ControlsHaveTheirPhysicalSigns) {
   // doc/notation.md: a positive deflection gives a negative moment about its axis.
   FlightCondition fc;
   fc.airspeed_mps = 200.0;
@@ -225,7 +225,7 @@ TEST(Su30Test, ControlsHaveTheirPhysicalSigns) {
   EXPECT_LT(o.m_B_nm.x(), base.m_B_nm.x());
 }
 
-TEST(Su30Test, StabilityDerivativesHaveRestoringSigns) {
+TEST(PlantSu30Test, StabilityDerivativesHaveRestoringSigns) {
   FlightCondition fc;
   fc.airspeed_mps = 200.0;
   fc.alpha_rad = 0.05;

@@ -58,7 +58,7 @@ void expect_holds(const AircraftModel& m, const TrimTarget& target) {
               t.surfaces.elevator_rad * kRadToDeg, t.throttle, t.max_abs_residual);
 }
 
-TEST(TrimTest, Su30PaperConditionsAreTrimsThatHoldFor60s) {
+TEST(PlantTrimTest, Su30PaperConditionsAreTrimsThatHoldFor60s) {
   const double mach_088 = 0.88 * isa(5000.0).speed_of_sound_mps;
   expect_holds(su30(), {0.0, 100.0, 0.0, 0.0, 0.0});
   expect_holds(su30(), {7000.0, 107.0, 0.0, 0.0, 0.0});
@@ -69,7 +69,7 @@ TEST(TrimTest, Su30PaperConditionsAreTrimsThatHoldFor60s) {
 // A climbing trim is an equilibrium of the instant only (the air thins as it
 // climbs), so it is checked where it is exact: zero accelerations, and a
 // velocity along the flight path.
-TEST(TrimTest, ClimbIsAnInstantaneousEquilibriumOnTheFlightPath) {
+TEST(PlantTrimTest, ClimbIsAnInstantaneousEquilibriumOnTheFlightPath) {
   for (const AircraftModel* m : {&su30(), &f16()}) {
     const double gamma = 5.0 * kDegToRad;
     const TrimResult t = trim(*m, {3000.0, 200.0, gamma, 0.0, 0.0});
@@ -86,7 +86,7 @@ TEST(TrimTest, ClimbIsAnInstantaneousEquilibriumOnTheFlightPath) {
 // exact equilibria, but open-loop they hold only while exp(lambda t) times the
 // trim residual stays small: at 502 ft/s for 60 s it does. At xcg 0.30 the
 // airframe is stable and every trim holds.
-TEST(TrimTest, F16TrimsHoldFor60s) {
+TEST(PlantTrimTest, F16TrimsHoldFor60s) {
   expect_holds(f16(), {0.0, 502.0 * units::kFtToM, 0.0, 0.0, 0.0});
   const AircraftModel stable = f16().with_xcg(0.30);
   expect_holds(stable, {0.0, 502.0 * units::kFtToM, 0.0, 0.0, 0.0});
@@ -94,7 +94,7 @@ TEST(TrimTest, F16TrimsHoldFor60s) {
   expect_holds(stable, {9144.0, 250.0, 0.0, 0.0, 0.0});
 }
 
-TEST(TrimTest, CoordinatedTurnIsSteady) {
+TEST(PlantTrimTest, CoordinatedTurnIsSteady) {
   const double w = 0.1;  // rad/s, to the right
   const TrimResult t = trim(su30(), {5000.0, 213.0, 0.0, w, 0.0});
   EXPECT_LT(t.max_abs_residual, 1e-9);
@@ -122,13 +122,13 @@ TEST(TrimTest, CoordinatedTurnIsSteady) {
   EXPECT_NEAR((end.body.p_NB_N.head<2>() - centre).norm(), radius, 0.05);
 }
 
-TEST(TrimTest, F16CoordinatedTurn) {
+TEST(PlantTrimTest, F16CoordinatedTurn) {
   const TrimResult t = trim(f16(), {3048.0, 150.0, 0.0, 0.15, 0.0});
   EXPECT_LT(t.max_abs_residual, 1e-9);
   EXPECT_GT(t.phi_rad, 0.0);
 }
 
-TEST(TrimTest, TooSlowFailsClearly) {
+TEST(PlantTrimTest, TooSlowFailsClearly) {
   try {
     trim(su30(), {0.0, 40.0, 0.0, 0.0, 0.0});
     FAIL() << "trimmed at 40 m/s";
@@ -137,7 +137,7 @@ TEST(TrimTest, TooSlowFailsClearly) {
   }
 }
 
-TEST(TrimTest, TooFastIsThrustLimited) {
+TEST(PlantTrimTest, TooFastIsThrustLimited) {
   try {
     trim(su30(), {0.0, 450.0, 0.0, 0.0, 0.0});
     FAIL() << "trimmed at 450 m/s at sea level";
@@ -146,7 +146,7 @@ TEST(TrimTest, TooFastIsThrustLimited) {
   }
 }
 
-TEST(TrimTest, BadInputIsRefused) {
+TEST(PlantTrimTest, BadInputIsRefused) {
   EXPECT_THROW(trim(su30(), {0.0, -5.0, 0.0, 0.0, 0.0}), TrimError);
   EXPECT_THROW(trim(su30(), {0.0, 100.0, 2.0, 0.0, 0.0}), TrimError);
 }
