@@ -18,6 +18,8 @@ double smoothstep5_rate(double t) {
 void ReferenceGenerator::start(const SensedState& x0) {
   att0_ = x0.euler_rad;
   v0_ = x0.airspeed_mps;
+  psi_d_ = x0.euler_rad(2);
+  t_last_ = -1.0;
 }
 
 namespace {
@@ -99,7 +101,7 @@ Eigen::Vector3d ReferenceGenerator::target_position(double t_s) const noexcept {
   return p;
 }
 
-void ReferenceGenerator::evaluate(double t, const SensedState& x, Reference& out) const noexcept {
+void ReferenceGenerator::evaluate(double t, const SensedState& x, Reference& out) noexcept {
   out = Reference{};
   // Speed profile: keyframes over the constant reference.
   const double v_const = s_.airspeed_mps.value_or(v0_);
@@ -119,9 +121,25 @@ void ReferenceGenerator::evaluate(double t, const SensedState& x, Reference& out
       channel(s_.keyframes, t, att0_(1), &AttitudeKeyframe::theta_rad, val, rate);
       out.euler_rad(1) = val;
       out.euler_rate_radps(1) = rate;
-      channel(s_.keyframes, t, att0_(2), &AttitudeKeyframe::psi_rad, val, rate);
-      out.euler_rad(2) = val;
-      out.euler_rate_radps(2) = rate;
+      if (s_.coordinated_heading) {
+        const double phi = out.euler_rad(0), th = out.euler_rad(1);
+        const double phi_dot = out.euler_rate_radps(0), th_dot = out.euler_rate_radps(1);
+        const double sa = std::sin(x.alpha_rad), ca = std::cos(x.alpha_rad);
+        const double v = std::max(x.airspeed_mps, 10.0);
+        const double num = 9.80665 / v * std::sin(phi) * std::cos(th) + th_dot * std::sin(phi) * ca + phi_dot * sa;
+        double den = std::cos(th) * std::cos(phi) * ca + std::sin(th) * sa;
+        if (std::abs(den) < 1e-3) den = den < 0.0 ? -1e-3 : 1e-3;
+        const double psi_dot =
+            std::clamp(num / den + s_.k_beta_per_s * x.beta_rad, -s_.max_heading_rate_radps, s_.max_heading_rate_radps);
+        if (t_last_ >= 0.0 && t > t_last_) psi_d_ = wrap_pi(psi_d_ + psi_dot * (t - t_last_));
+        t_last_ = t;
+        out.euler_rad(2) = psi_d_;
+        out.euler_rate_radps(2) = psi_dot;
+      } else {
+        channel(s_.keyframes, t, att0_(2), &AttitudeKeyframe::psi_rad, val, rate);
+        out.euler_rad(2) = val;
+        out.euler_rate_radps(2) = rate;
+      }
       break;
     }
     case ReferenceSettings::Kind::kHerbstPath: {

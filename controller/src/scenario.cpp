@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -238,24 +239,34 @@ ControllerScenario load_scenario(const std::filesystem::path& file) {
     if (!top.raw("seed").is_number_unsigned()) top.fail("seed", "expected a non-negative integer");
     s.seed = top.raw("seed").get<std::uint64_t>();
   }
-  if (top.has("initial")) {
-    Reader in = top.sub("initial");
-    s.initial_altitude_m = in.num("altitude_m", s.initial_altitude_m);
-    s.initial_airspeed_mps = in.positive("airspeed_mps", s.initial_airspeed_mps);
-    s.initial_heading_rad = in.num("heading_deg", 0.0) * kDeg;
+  // The plant's sections (plant_emulator/include/spacs/plant/scenario.hpp,
+  // doc/scenario.md) are validated by the plant; the controller reads what it
+  // needs from them and leaves the rest alone.
+  if (top.has("initial_condition")) {
+    const json& ic = top.raw("initial_condition");
+    if (!ic.is_object()) top.fail("initial_condition", "expected an object");
+    if (ic.contains("altitude_m") && ic["altitude_m"].is_number()) s.initial_altitude_m = ic["altitude_m"].get<double>();
+    if (ic.contains("airspeed_mps") && ic["airspeed_mps"].is_number())
+      s.initial_airspeed_mps = ic["airspeed_mps"].get<double>();
+    if (ic.contains("heading_deg") && ic["heading_deg"].is_number())
+      s.initial_heading_rad = ic["heading_deg"].get<double>() * kDeg;
   }
-  if (top.has("uncertainty")) {
+  if (top.has("uncertainty") && top.raw("uncertainty").is_object()) {
     const json& u = top.raw("uncertainty");
-    if (u.is_number()) {
-      s.uncertainty = u.get<double>();
-    } else {
-      Reader ur = top.sub("uncertainty");
-      s.uncertainty = ur.num("fraction", ur.num("range", 0.0));
+    if (u.contains("aero_pct")) {
+      const json& a = u["aero_pct"];
+      if (a.is_number()) {
+        s.uncertainty = a.get<double>() / 100.0;
+      } else if (a.is_object()) {
+        for (auto it = a.begin(); it != a.end(); ++it)
+          if (it->is_number()) s.uncertainty = std::max(s.uncertainty, it->get<double>() / 100.0);
+      }
     }
   }
-  if (top.has("turbulence")) {
-    const json& t = top.raw("turbulence");
-    s.turbulence = t.is_boolean() ? t.get<bool>() : (t.is_object() && t.value("enabled", false));
+  if (top.has("disturbances") && top.raw("disturbances").is_object()) {
+    const json& d = top.raw("disturbances");
+    if (d.contains("turbulence") && d["turbulence"].is_object())
+      s.turbulence = d["turbulence"].value("enabled", true) && d["turbulence"].value("model", "dryden") != "none";
   }
   if (!top.has("controller")) top.fail("controller", "missing: the scenario has no controller section");
   Reader c = top.sub("controller");
@@ -284,7 +295,10 @@ ControllerScenario load_scenario(const std::filesystem::path& file) {
   if (c.has("reference")) {
     Reader r = c.sub("reference");
     r.allow({"kind", "airspeed_mps", "keyframes", "path", "target", "range_desired_m", "k_range_per_s",
-             "min_airspeed_mps", "max_airspeed_mps"});
+             "min_airspeed_mps", "max_airspeed_mps", "coordinated_heading", "max_heading_rate_degps", "k_beta_per_s"});
+    rs.k_beta_per_s = r.num("k_beta_per_s", 0.0);
+    rs.coordinated_heading = r.boolean("coordinated_heading", false);
+    rs.max_heading_rate_radps = r.positive("max_heading_rate_degps", rs.max_heading_rate_radps / kDeg) * kDeg;
     const std::string kind = r.str("kind", "hold");
     if (kind == "hold") rs.kind = ReferenceSettings::Kind::kHold;
     else if (kind == "attitude") rs.kind = ReferenceSettings::Kind::kAttitude;

@@ -51,6 +51,15 @@ struct SpinTarget {  // v_T = [-A cos(wt)/w, -v_lat, A sin(wt)/w] in the target 
 struct ReferenceSettings {
   enum class Kind { kHold, kAttitude, kHerbstPath, kHerbstTarget, kSpinTarget } kind = Kind::kHold;
   std::vector<AttitudeKeyframe> keyframes;  // kAttitude (and the speed profile of every kind)
+  // kAttitude: psi_d is not keyframed but integrated from the coordinated-turn
+  // condition of the reference bank and pitch (beta-dot = 0 for the commanded
+  // rates at the sensed alpha and airspeed):
+  //   psi-dot = [(g/V) s_phi c_theta + theta-dot s_phi c_alpha + phi-dot s_alpha]
+  //             / (c_theta c_phi c_alpha + s_theta s_alpha)
+  // so that following (phi_d, theta_d, psi_d) keeps the sideslip at zero.
+  bool coordinated_heading = false;
+  double k_beta_per_s = 0.0;  // + K_beta beta on psi-dot: the heading reference turns into the sideslip
+  double max_heading_rate_radps = 1.0;
   HerbstPath herbst_path;
   HerbstTarget herbst_target;
   SpinTarget spin_target;
@@ -67,7 +76,8 @@ class ReferenceGenerator {
   // Captures the initial attitude and airspeed (call at the first frame).
   void start(const SensedState& x0);
   // The reference at time t for the current state (range-keeping speed law).
-  void evaluate(double t_s, const SensedState& x, Reference& out) const noexcept;
+  // Stateful only for coordinated_heading (it integrates psi_d on sim time).
+  void evaluate(double t_s, const SensedState& x, Reference& out) noexcept;
   const ReferenceSettings& settings() const { return s_; }
   // Target position (N) at t, for telemetry (zero when there is no target).
   Eigen::Vector3d target_position(double t_s) const noexcept;
@@ -77,6 +87,8 @@ class ReferenceGenerator {
   ReferenceSettings s_;
   Eigen::Vector3d att0_ = Eigen::Vector3d::Zero();
   double v0_ = 0.0;
+  double psi_d_ = 0.0;
+  double t_last_ = -1.0;
 };
 
 // Quintic smoothstep 10t^3 - 15t^4 + 6t^5 on [0,1] and its derivative.
