@@ -12,7 +12,7 @@ namespace spacs::tools {
 using Action = std::function<int()>;
 
 void add_offsets_command(CLI::App& app, Action& action);
-void add_demo_command(CLI::App& app, Action& action);
+void add_run_command(CLI::App& app, Action& action);  // run and demo
 void add_log_command(CLI::App& app, Action& action);
 // Subcommands of `spacs log`.
 void add_log_diff_command(CLI::App& log_cmd, Action& action);

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   spacs::tools::Action action;
   spacs::tools::add_offsets_command(app, action);
-  spacs::tools::add_demo_command(app, action);
+  spacs::tools::add_run_command(app, action);
   spacs::tools::add_log_command(app, action);
   try {
     app.parse(argc, argv);

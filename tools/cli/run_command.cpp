@@ -1,0 +1,339 @@
+// spacs run SCENARIO [--lockstep] [--speed N] [--in-process] [--strategy NAME]
+//                    [--seed N] [--out DIR]
+//
+// A SIL session: spacs-bridge (recording offsets.sol), spacs-plant and
+// spacs-controller as children of this process, each with its log in the run
+// folder; a progress line (simulated time, real-time factor, tracking error)
+// while it flies; then metrics.json and report.html. --in-process flies the
+// plant and the controller in this process over the `local` transport.
+//
+// Ends (INTERFACES.md): 0 when the scenario's bounds are met, 1 when the run
+// completed but missed them, 2 for bad usage or input, 3 within 10 s of a child
+// dying (naming it), 130 after Ctrl-C (children stopped in order, partial
+// results kept).
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "child_process.hpp"
+#include "commands.hpp"
+#include "run_support.hpp"
+#include "spacs/bridge/client.hpp"
+#include "spacs/bridge/local_transport.hpp"
+#include "spacs/bridge/shm_segment.hpp"
+#include "spacs/control/scenario.hpp"
+#include "spacs/control/session.hpp"
+#include "spacs/offsets/catalog.hpp"
+#include "spacs/offsets/codec.hpp"
+#include "spacs/plant/aircraft_model.hpp"
+#include "spacs/plant/scenario.hpp"
+#include "spacs/plant/simulator.hpp"
+
+namespace spacs::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using offsets::OffsetId;
+
+std::atomic<int> g_interrupt{0};
+extern "C" void on_interrupt(int signal) { g_interrupt = signal; }
+
+// Exit codes of a run (INTERFACES.md, plus the shell's convention for Ctrl-C).
+constexpr int kPassed = 0, kFailedBounds = 1, kBadInput = 2, kPeerDied = 3, kInterrupted = 130;
+// A dying child is noticed, named and answered within this (INTERFACES.md: 10 s).
+constexpr auto kWatchPeriod = std::chrono::milliseconds(100);
+
+// What the progress line shows, read from the offset space without a batch
+// (a monitor's batches would make the recording depend on wall time).
+struct Progress {
+  double sim_time_s = 0;
+  std::uint32_t frame = 0;
+  double altitude_m = 0, airspeed_mps = 0, tracking_error_rad = 0;
+};
+
+Progress peek_progress(const bridge::OffsetSpace& space) {
+  auto value = [&](OffsetId id) { return offsets::decode(offsets::entry(id), space.at(offsets::entry(id).address)); };
+  Progress p;
+  p.sim_time_s = value(OffsetId::kSpacsSimTime);
+  p.frame = static_cast<std::uint32_t>(value(OffsetId::kSpacsFrameCounter));
+  p.altitude_m = value(OffsetId::kAltitude);
+  p.airspeed_mps = value(OffsetId::kTrueAirspeed);
+  p.tracking_error_rad = value(OffsetId::kSpacsTrackingError);
+  return p;
+}
+
+class ProgressLine {
+ public:
+  explicit ProgressLine(double duration_s) : duration_s_(duration_s), tty_(::isatty(2) != 0), start_(Clock::now()) {}
+  void show(const Progress& p, bool force = false) {
+    const auto now = Clock::now();
+    if (!force && now - last_ < (tty_ ? std::chrono::milliseconds(200) : std::chrono::seconds(2))) return;
+    last_ = now;
+    const double wall_s = std::chrono::duration<double>(now - start_).count();
+    const double rtf = wall_s > 0 ? p.sim_time_s / wall_s : 0;
+    std::fprintf(stderr, "%st = %7.2f / %.1f s   real-time factor %7.2f   frame %8u   alt %7.0f m   TAS %6.1f m/s   "
+                         "tracking error %6.3f deg%s",
+                 tty_ ? "\r" : "", p.sim_time_s, duration_s_, rtf, p.frame, p.altitude_m, p.airspeed_mps,
+                 p.tracking_error_rad * 180.0 / 3.141592653589793, tty_ ? "" : "\n");
+    std::fflush(stderr);
+  }
+  void end() {
+    if (tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  double duration_s_;
+  bool tty_;
+  Clock::time_point start_, last_{};
+};
+
+struct Session {
+  RunOptions options;
+  fs::path dir;
+  fs::path scenario_file;
+  control::ControllerScenario scenario;
+  std::string strategy;
+  std::uint64_t seed = 0;
+  nlohmann::json metadata;
+};
+
+int finish_run(const Session& s, int outcome) {
+  const fs::path metrics = s.dir / "metrics.json";
+  if (fs::exists(metrics)) {
+    print_bounds(metrics);
+    if (outcome == kPassed) outcome = metrics_passed(metrics) ? kPassed : kFailedBounds;
+  } else if (outcome == kPassed) {
+    spdlog::error("the controller wrote no metrics.json");
+    outcome = kPeerDied;
+  }
+  make_report(s.dir);
+  std::fprintf(stderr, "run folder: %s\n", s.dir.c_str());
+  return outcome;
+}
+
+// Three processes through spacs-bridge.
+int run_processes(Session& s) {
+  const std::string bin = executable_dir();
+  const std::string instance = "run-" + std::to_string(::getpid());
+  const std::string uri = "shm://" + instance;
+  ChildProcess bridge_process("spacs-bridge", bin + "/spacs-bridge",
+                              {"--instance", instance, "--record", (s.dir / "offsets.sol").string(),
+                               "--record-metadata", s.metadata.dump()},
+                              (s.dir / "bridge.log").string());
+  bridge::shm::AttachResult attached = bridge::shm::attach_segment(instance, std::chrono::seconds(5));
+  if (!attached.mapping) {
+    spdlog::error("spacs-bridge did not start ({}): see {}", attached.message, (s.dir / "bridge.log").string());
+    return kPeerDied;
+  }
+  const bool lockstep = s.options.lockstep;
+  std::vector<std::string> plant_args{"--aircraft", s.scenario.aircraft, "--fsuipc", uri, "--mode",
+                                      lockstep ? "lockstep" : "realtime", "--scenario", s.scenario_file.string(),
+                                      "--seed", std::to_string(s.seed), "--truth-log", (s.dir / "truth.csv").string()};
+  if (lockstep && s.options.speed > 0) plant_args.insert(plant_args.end(), {"--speed", std::to_string(s.options.speed)});
+  ChildProcess plant_process("spacs-plant", bin + "/spacs-plant", plant_args, (s.dir / "plant.log").string());
+  std::vector<std::string> controller_args{"--scenario", s.scenario_file.string(), "--fsuipc", uri,
+                                           "--strategy", s.strategy, "--seed", std::to_string(s.seed),
+                                           "--metrics", (s.dir / "metrics.json").string(),
+                                           "--telemetry", (s.dir / "telemetry.csv").string()};
+  if (lockstep) controller_args.push_back("--lockstep");
+  ChildProcess controller_process("spacs-controller", bin + "/spacs-controller", controller_args,
+                                  (s.dir / "controller.log").string());
+
+  ProgressLine progress(s.scenario.duration_s);
+  int outcome = kPassed;
+  for (;;) {
+    std::this_thread::sleep_for(kWatchPeriod);
+    progress.show(peek_progress(attached.mapping->segment().space));
+    if (g_interrupt != 0) {
+      progress.end();
+      spdlog::warn("interrupted: stopping spacs-controller, spacs-plant and spacs-bridge");
+      outcome = kInterrupted;
+      break;
+    }
+    if (auto status = controller_process.poll()) {
+      progress.show(peek_progress(attached.mapping->segment().space), true);
+      progress.end();
+      if (*status != 0) {
+        spdlog::error("spacs-controller {}: {}", ChildProcess::describe(*status),
+                      last_error_line(s.dir / "controller.log"));
+        outcome = kPeerDied;
+      }
+      break;
+    }
+    if (auto status = plant_process.poll()) {
+      progress.end();
+      spdlog::error("spacs-plant {} before the controller finished: {}", ChildProcess::describe(*status),
+                    last_error_line(s.dir / "plant.log"));
+      outcome = kPeerDied;
+      break;
+    }
+    if (auto status = bridge_process.poll()) {
+      progress.end();
+      spdlog::error("spacs-bridge {}: {}", ChildProcess::describe(*status), last_error_line(s.dir / "bridge.log"));
+      outcome = kPeerDied;
+      break;
+    }
+  }
+  // In order: the controller writes its metrics, the plant its truth log, the
+  // bridge closes the offset log.
+  controller_process.stop(SIGTERM, std::chrono::seconds(3));
+  plant_process.stop(SIGTERM, std::chrono::seconds(3));
+  const int bridge_status = bridge_process.stop(SIGTERM, std::chrono::seconds(5));
+  if (bridge_status != 0 && outcome == kPassed) {
+    spdlog::error("spacs-bridge {} while closing the offset log", ChildProcess::describe(bridge_status));
+    outcome = kPeerDied;
+  }
+  return finish_run(s, outcome);
+}
+
+// Plant and controller interleaved in this thread over the `local` transport.
+int run_in_process(Session& s) {
+  auto host = std::make_shared<bridge::LocalHost>();
+  host->start_recording((s.dir / "offsets.sol").string(), s.metadata.dump());
+  auto open = [&](bridge::ClientRole role, const char* name) {
+    bridge::ConnectOptions options;
+    options.role = role;
+    options.application_name = name;
+    auto client = std::make_unique<bridge::FsuipcClient>(bridge::connect_local(host, options));
+    if (client->handshake() != bridge::Status::kOk) throw std::runtime_error("in-process host refused the handshake");
+    return client;
+  };
+  auto plant_client = open(bridge::ClientRole::kSimulator, "spacs-plant");
+  auto controller_client = open(bridge::ClientRole::kClient, "spacs-controller");
+
+  plant::PlantScenario plant_scenario = plant::load_plant_scenario(s.scenario_file);
+  plant_scenario.seed = s.seed;
+  plant::LoadOptions load;
+  load.mass_option = plant_scenario.mass_option;
+  load.mass_kg = plant_scenario.mass_kg;
+  load.xcg = plant_scenario.xcg;
+  const plant::AircraftModel nominal = plant::AircraftModel::load(plant_scenario.aircraft, load);
+  plant::SimulatorOptions sim_options;
+  sim_options.mode = offsets::SimMode::kLockstep;
+  sim_options.truth_log = s.dir / "truth.csv";
+  plant::Simulator sim(nominal, plant_scenario, sim_options, *plant_client);
+
+  control::SessionOptions session_options;
+  session_options.strategy = s.strategy;
+  session_options.seed = s.seed;
+  session_options.lockstep = true;
+  session_options.telemetry_file = s.dir / "telemetry.csv";
+  control::ControllerSession session(s.scenario, session_options, *controller_client);
+
+  ProgressLine progress(s.scenario.duration_s);
+  const auto start = Clock::now();
+  int outcome = kPassed;
+  if (sim.start() != plant::StepStatus::kOk) throw std::runtime_error("the simulator could not publish frame 1");
+  while (!session.done()) {
+    if (session.poll() == control::ControllerSession::Result::kFailed) {
+      spdlog::error("controller: {}", session.failure());
+      outcome = kPeerDied;
+      break;
+    }
+    if (session.done()) break;
+    const plant::StepStatus st = sim.step();
+    if (st == plant::StepStatus::kStopped) break;
+    if (st != plant::StepStatus::kOk) {
+      spdlog::error("plant: {}", bridge::status_name(sim.host_status()));
+      outcome = kPeerDied;
+      break;
+    }
+    if (s.options.speed > 0) {
+      // Pace to `speed` times real time: the log is the same at any speed.
+      const auto due = start + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(sim.time_s() / s.options.speed));
+      std::this_thread::sleep_until(due);
+    }
+    if ((sim.frame() & 127u) == 0) {
+      progress.show({sim.time_s(), sim.frame(), -sim.truth().state.body.p_NB_N.z(), sim.truth().air.airspeed_mps,
+                     session.last_output().telemetry.attitude_error_rad.norm()});
+      if (g_interrupt != 0) {
+        outcome = kInterrupted;
+        break;
+      }
+    }
+  }
+  progress.end();
+  sim.stop();
+  const control::MetricsResult metrics = session.finish();
+  std::ofstream(s.dir / "metrics.json") << control::metrics_json(metrics) << "\n";
+  const bridge::RecordingStatistics rec = host->stop_recording();
+  spdlog::info("offsets.sol: {} batches, {} gaps", rec.batches, rec.gaps);
+  return finish_run(s, outcome);
+}
+
+int run_scenario(const RunOptions& options) {
+  Session s;
+  s.options = options;
+  try {
+    s.scenario_file = control::scenario_file(options.scenario);
+    s.scenario = control::load_scenario(s.scenario_file);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kBadInput;
+  }
+  s.strategy = options.strategy.empty() ? s.scenario.strategy : options.strategy;
+  s.seed = options.seed.value_or(s.scenario.seed);
+  try {
+    s.dir = make_run_folder(options.out, s.scenario.name);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kBadInput;
+  }
+  s.metadata = {{"scenario", s.scenario.name},
+                {"scenario_file", s.scenario_file.string()},
+                {"aircraft", s.scenario.aircraft},
+                {"strategy", s.strategy},
+                {"seed", s.seed},
+                {"step_s", s.scenario.dt_s},
+                {"duration_s", s.scenario.duration_s},
+                {"mode", options.in_process ? "in-process" : options.lockstep ? "lockstep" : "realtime"},
+                {"spacs_version", kSpacsVersion}};
+  std::ofstream(s.dir / "run.json") << s.metadata.dump(2) << "\n";
+  spdlog::info("{}: {} with {} (seed {}), {}, into {}", s.scenario.name, s.scenario.aircraft, s.strategy, s.seed,
+               s.metadata["mode"].get<std::string>(), s.dir.string());
+
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  try {
+    return options.in_process ? run_in_process(s) : run_processes(s);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kBadInput;
+  }
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Action& action) {
+  CLI::App* run = app.add_subcommand("run", "fly a scenario: bridge, plant and controller, with a report");
+  auto options = std::make_shared<RunOptions>();
+  add_run_options(*run, *options);
+  run->callback([&action, options] { action = [options] { return run_scenario(*options); }; });
+
+  CLI::App* demo = app.add_subcommand("demo", "the main job: spacs run herbst-case1 (real time, report included)");
+  auto demo_options = std::make_shared<RunOptions>();
+  demo_options->scenario = "herbst-case1";
+  add_run_options(*demo, *demo_options, /*scenario_required=*/false);
+  demo->callback([&action, demo_options] { action = [demo_options] { return run_scenario(*demo_options); }; });
+}
+
+}  // namespace spacs::tools

@@ -1,0 +1,43 @@
+// What `spacs run` and `spacs demo` share: options, the run folder, the
+// metrics summary and the report.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace spacs::tools {
+
+inline constexpr const char* kSpacsVersion = "0.1.0";
+
+struct RunOptions {
+  std::string scenario;
+  bool lockstep = false;
+  double speed = 0.0;  // lockstep pacing in multiples of real time; 0: as fast as possible
+  bool in_process = false;
+  std::string strategy;
+  std::optional<std::uint64_t> seed;
+  std::string out;
+};
+
+void add_run_options(CLI::App& app, RunOptions& options, bool scenario_required = true);
+
+// DIR if given (created; refused when it holds a previous run), else a new
+// runs/SCENARIO-YYYYmmdd-HHMMSS folder under the current directory.
+std::filesystem::path make_run_folder(const std::string& out, const std::string& scenario);
+
+// Prints the bounds evaluation of a metrics.json as a table.
+void print_bounds(const std::filesystem::path& metrics_json);
+bool metrics_passed(const std::filesystem::path& metrics_json);
+
+// Writes report.html (and its figures) into the run folder with Debian's
+// /usr/bin/python3 and matplotlib; a failure is reported, not fatal.
+void make_report(const std::filesystem::path& run_dir);
+
+// The last line of a child's log that reads like an error, for the message
+// naming why it stopped.
+std::string last_error_line(const std::filesystem::path& log);
+
+}  // namespace spacs::tools
