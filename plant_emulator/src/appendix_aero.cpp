@@ -59,10 +59,14 @@ void AppendixAero::evaluate(const AeroInputs& in, AeroOutputs& out) const noexce
 
   const double sigma = separation(a);
   const double attached = 1.0 - sigma;
-  const double eta_e = 1.0 - (1.0 - ps.elevator_effectiveness) * sigma;
-  const double eta_a = 1.0 - (1.0 - ps.aileron_effectiveness) * sigma;
-  const double eta_r = 1.0 - (1.0 - ps.rudder_effectiveness) * sigma;
   const double sin_a = std::sin(a);
+  // A surface in separated flow acts as a flat plate: its increment goes with
+  // sin(alpha + delta) - sin(alpha), about delta cos(alpha), so it fades to
+  // nothing broadside (90 deg) and reverses in reversed flow.
+  const double cos_a = std::cos(a);
+  const double eta_e = attached + sigma * ps.elevator_effectiveness * cos_a;
+  const double eta_a = attached + sigma * ps.aileron_effectiveness * cos_a;
+  const double eta_r = attached + sigma * ps.rudder_effectiveness * cos_a;
 
   const double cx_static = attached * (k[at(AppendixTerm::kCx0)] + k[at(AppendixTerm::kCx1)] * a +
                                        k[at(AppendixTerm::kCx2)] * a * a) -
@@ -106,7 +110,7 @@ void AppendixAero::evaluate(const AeroInputs& in, AeroOutputs& out) const noexce
     const double cd_wave = dr.cd_wave_max * x * x * (3.0 - 2.0 * x);
     // Drag acts along -V: its body components are -cd (cos a cos b, sin b, sin a cos b).
     const double cos_b = std::cos(b);
-    cx -= cd_wave * std::cos(a) * cos_b;
+    cx -= cd_wave * cos_a * cos_b;
     cy -= cd_wave * std::sin(b);
     cz -= cd_wave * sin_a * cos_b;
   }

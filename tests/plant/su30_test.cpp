@@ -13,6 +13,7 @@
 #include "spacs/plant/atmosphere.hpp"
 #include "spacs/plant/models/appendix_aero.hpp"
 #include "spacs/plant/trim.hpp"
+#include "spacs/plant/wind_axes.hpp"
 
 namespace spacs::plant {
 namespace {
@@ -164,9 +165,10 @@ TEST(PlantSu30Test, StabilatorKeepsAuthorityForTheCobraAndItsRecovery) {
   // Fully aft (trailing edge up): nose-up moment up to alpha 45 deg, so the
   // Cobra can reach it (paper section 6.2: alpha up to 57.8 deg).
   for (double a_deg = 0.0; a_deg <= 45.0; a_deg += 1.0) EXPECT_GT(cm(a_deg * kDegToRad, -full), 0.0) << a_deg;
-  // ... and a deep-stall equilibrium (stick held aft) between 50 and 65 deg.
-  EXPECT_GT(cm(50.0 * kDegToRad, -full), 0.0);
-  EXPECT_LT(cm(65.0 * kDegToRad, -full), 0.0);
+  // ... and a deep-stall equilibrium (stick held aft) between 45 and 60 deg.
+  EXPECT_LT(cm(60.0 * kDegToRad, -full), 0.0);
+  // In reversed flow the stabilator reverses: held aft it cannot tumble the aircraft.
+  EXPECT_LT(cm(120.0 * kDegToRad, -full), 0.0);
   // Fully forward: nose-down at every alpha to 90 deg (recoverable without thrust vectoring).
   for (double a_deg = 0.0; a_deg <= 90.0; a_deg += 1.0) EXPECT_LT(cm(a_deg * kDegToRad, full), 0.0) << a_deg;
   // Statically stable: Cm falls with alpha at neutral stabilator.
@@ -243,6 +245,104 @@ TEST(PlantSu30Test, StabilityDerivativesHaveRestoringSigns) {
   const ForcesMoments d = su30().forces_moments(rates, zero);
   EXPECT_LT(d.m_B_nm.x(), base.m_B_nm.x()) << "roll damping";
   EXPECT_LT(d.m_B_nm.y(), base.m_B_nm.y()) << "pitch damping";
+}
+
+// Flies the su30mka from a trim with the stabilators driven by `law(time, state)`
+// (rad, through the real actuators) and the throttle held; calls `watch` every frame.
+template <typename Law, typename Watch>
+void fly(const TrimResult& t, double seconds, Law law, Watch watch) {
+  AircraftState x = t.state;
+  SurfaceDeflections pos = t.controls.surfaces;
+  const double dt = 0.001;
+  for (int k = 0; k * dt < seconds; ++k) {
+    const WindAxisState w = to_wind_axis_state(x);
+    const double command = law(k * dt, w);
+    for (Surface s : {Surface::kLeftElevator, Surface::kRightElevator}) {
+      pos[s] = actuator_step(su30().actuator(s), pos[s], {command, dt});
+    }
+    Controls c;
+    c.surfaces = pos;
+    c.throttle = t.throttle;
+    watch(k * dt, w, pos[Surface::kLeftElevator]);
+    x = rk4_step(su30(), x, c, Environment{}, dt);
+  }
+}
+
+TEST(PlantSu30Test, CobraIsFlyableWithAerodynamicControlsOnly) {
+  // Section 6.2: from wings-level flight at 5 km and 213 m/s, pull until alpha
+  // passes 45 deg, then recover to theta = 10 deg within 14 s with the
+  // stabilators alone (+-30 deg, thrust unchanged). The recovery law is a plain
+  // PID on pitch attitude: the model must make that possible, not the law.
+  const TrimResult t = trim(su30(), {5000.0, 213.0, 0.0, 0.0, 0.0});
+  const double full = su30().actuator(Surface::kLeftElevator).limit_rad;
+  double recovery_start = -1.0;
+  double alpha_max = 0.0;
+  double integral = 0.0;
+  double worst_late_error = 0.0;
+  double worst_late_alpha = 0.0;
+  double max_deflection = 0.0;
+  const double theta_ref = 10.0 * kDegToRad;
+  fly(t, 20.0,
+      [&](double time, const WindAxisState& w) {
+        if (recovery_start < 0.0) {
+          if (w.alpha_rad < 45.0 * kDegToRad) return -full;
+          recovery_start = time;
+        }
+        const double e = w.theta_rad - theta_ref;
+        if (std::fabs(e) < 5.0 * kDegToRad) integral += e * 0.001;  // no wind-up in the big excursion
+        return std::clamp(2.0 * e + 1.0 * w.q_radps + 0.5 * integral, -full, full);
+      },
+      [&](double time, const WindAxisState& w, double deflection) {
+        alpha_max = std::max(alpha_max, w.alpha_rad);
+        max_deflection = std::max(max_deflection, std::fabs(deflection));
+        if (recovery_start >= 0.0 && time > recovery_start + 12.0 && time <= recovery_start + 14.0) {
+          worst_late_error = std::max(worst_late_error, std::fabs(w.theta_rad - theta_ref));
+          worst_late_alpha = std::max(worst_late_alpha, w.alpha_rad);
+        }
+      });
+  ASSERT_GT(recovery_start, 0.0) << "alpha never reached 45 deg";
+  EXPECT_LT(recovery_start, 3.0);
+  EXPECT_GE(alpha_max, 45.0 * kDegToRad);
+  EXPECT_LE(max_deflection, full + 1e-12);
+  EXPECT_LT(worst_late_error, 1.0 * kDegToRad) << "theta 10 deg held 12-14 s after the recovery began";
+  EXPECT_LT(worst_late_alpha, 25.0 * kDegToRad) << "flying again, below the stall";
+}
+
+TEST(PlantSu30Test, HeldPullUpFrom295MpsStallsIntoADeepStall) {
+  // Section 6.2's pull-up: stick held fully aft from 295 m/s at 5 km. The
+  // aircraft stalls, then settles at high alpha while it sinks (theta far below
+  // alpha: a steep descent), and full forward stick recovers it.
+  const TrimResult t = trim(su30(), {5000.0, 295.0, 0.0, 0.0, 0.0});
+  const double full = su30().actuator(Surface::kLeftElevator).limit_rad;
+  const double stall = su30_aero().parameters().post_stall.alpha_stall_rad;
+  double stalled_at = -1.0;
+  double min_alpha_late = 10.0;
+  double max_alpha_late = 0.0;
+  double worst_gamma_late = -10.0;
+  WindAxisState last;
+  fly(t, 40.0, [&](double, const WindAxisState&) { return -full; },
+      [&](double time, const WindAxisState& w, double) {
+        if (stalled_at < 0.0 && w.alpha_rad > stall) stalled_at = time;
+        if (time > 30.0) {
+          min_alpha_late = std::min(min_alpha_late, w.alpha_rad);
+          max_alpha_late = std::max(max_alpha_late, w.alpha_rad);
+          worst_gamma_late = std::max(worst_gamma_late, w.theta_rad - w.alpha_rad);
+        }
+        last = w;
+      });
+  EXPECT_GT(stalled_at, 0.0);
+  EXPECT_GT(min_alpha_late, 40.0 * kDegToRad) << "deep stall: alpha stays high with the stick aft";
+  EXPECT_LT(max_alpha_late, 65.0 * kDegToRad);
+  EXPECT_LT(worst_gamma_late, -20.0 * kDegToRad) << "and the aircraft sinks";
+  EXPECT_LT(last.airspeed_mps, 110.0);
+  // Recovery: from the deep stall, full forward stick unstalls it.
+  TrimResult deep = t;
+  deep.state = to_aircraft_state(last);
+  deep.controls.surfaces = from_symmetric(-full, 0.0, 0.0);
+  double alpha_after = 10.0;
+  fly(deep, 5.0, [&](double, const WindAxisState&) { return full; },
+      [&](double, const WindAxisState& w, double) { alpha_after = w.alpha_rad; });
+  EXPECT_LT(alpha_after, 20.0 * kDegToRad);
 }
 
 }  // namespace

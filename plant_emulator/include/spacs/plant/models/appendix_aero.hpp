@@ -22,8 +22,9 @@
 // Post-stall (sigma = blend weight, 0 attached, 1 separated):
 //   static part = (1 - sigma) * appendix polynomial + sigma * flat plate
 //   flat plate: Cz = -CNmax sin(a), Cx = -CA0, Cm = Cm0_ps + Cm_sin sin(a)
-//   control terms are scaled by (1 - (1 - eta) sigma) per control type;
-//   rate terms are kept at every alpha.
+//   control terms are scaled by (1 - sigma) + sigma eta cos(alpha) per control
+//   type (a flat-plate surface: its increment fades broadside and reverses in
+//   reversed flow); rate terms are kept at every alpha.
 // Above the critical Mach a wave-drag increment acts along the air velocity
 // (paper section 6: "drag increases above" the critical Mach number).
 #pragma once
@@ -65,7 +66,7 @@ struct PostStallParameters {
   double axial_force = 0.02;       // flat-plate CA (drag along -x body)
   double cm0 = 0.0;
   double cm_sin_alpha = -0.2;
-  double elevator_effectiveness = 0.5;  // fully separated, as a fraction of attached
+  double elevator_effectiveness = 0.5;  // fully separated, at alpha -> 0, as a fraction of attached
   double aileron_effectiveness = 0.3;   // ailerons and flaperons
   double rudder_effectiveness = 0.5;
 };
