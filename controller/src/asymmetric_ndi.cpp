@@ -29,7 +29,7 @@ AsymmetricNdi::AsymmetricNdi(const DesignModel& model, const AsymmetricNdiSettin
     : model_(model), settings_(settings) {
   attitude_nn_.configure(4, 3, settings_.attitude_nn);
   residual_basis_.configure(1, 1, settings_.residual_basis);
-  rls_.configure(residual_basis_.neurons(), 6, settings_.rls_forgetting, settings_.rls_initial_covariance,
+  rls_.configure(7, 6, settings_.rls_forgetting, settings_.rls_initial_covariance,
                  settings_.rls_max_trace);
 }
 
@@ -108,29 +108,33 @@ void AsymmetricNdi::step(const StepInputs& in, StepOutputs& out) noexcept {
   const Eigen::Vector3d g_B = gravity_B(x.euler_rad, model_.gravity_mps2());
 
   // RLS on the residual of the last frame: measured x1-dot vs the design model
-  // at the actual deflections and the thrust the engines actually give.
-  RbfBasis mu;
-  RbfInput a_in(1);
-  a_in << x.alpha_rad;
-  residual_basis_.basis(a_in, mu);
-  RecursiveLeastSquares::Regressor reg = mu;
+  // at the actual deflections and the thrust the engines actually give. The
+  // regressor mu = [1, the design model's own aerodynamic accelerations] lets
+  // the estimate follow a scaling error of any coefficient group (a
+  // dispersion) as fast as the manoeuvre changes it; a basis of alpha alone
+  // lags behind every reversal of the controls.
+  RecursiveLeastSquares::Regressor reg(7);
   RecursiveLeastSquares::Output delta1(6);
   delta1.setZero();
   const Eigen::Vector3d& v = x.v_air_B;
   const Eigen::Vector3d& w = x.w_NB_B;
+  Loads full;
+  model_.loads(x, x.surfaces_rad, 1.0, full);
+  const double throttle_eq = full.thrust_n > 1.0 ? std::clamp(x.thrust_n / full.thrust_n, 0.0, 1.0) : 0.0;
+  Loads actual;
+  model_.loads(x, x.surfaces_rad, throttle_eq, actual);
+  Eigen::Vector3d f_aero = actual.f_B_n;
+  f_aero(0) -= actual.thrust_n;
+  const Eigen::Vector3d wdot_aero = model_.inverse_inertia_B() * actual.m_B_nm;
+  reg << 1.0, wdot_aero, f_aero / mass;
   if (s.adaptive) {
-    Loads full;
-    model_.loads(x, x.surfaces_rad, 1.0, full);
-    const double throttle_eq = full.thrust_n > 1.0 ? std::clamp(x.thrust_n / full.thrust_n, 0.0, 1.0) : 0.0;
-    Loads actual;
-    model_.loads(x, x.surfaces_rad, throttle_eq, actual);
     RecursiveLeastSquares::Output residual(6);
     const Eigen::Vector3d vdot_model = actual.f_B_n / mass + g_B - w.cross(x.v_NB_B);
     const Eigen::Vector3d vdot_meas = x.a_NB_B - w.cross(x.v_NB_B);
     const Eigen::Vector3d wdot_model = model_.angular_acceleration(w, actual.m_B_nm);
     residual.head<3>() = vdot_meas - vdot_model;
     residual.tail<3>() = x.w_dot_B - wdot_model;
-    if (residual.allFinite() && x.airspeed_mps > 20.0) rls_.update(reg, residual);
+    if (residual.allFinite() && reg.allFinite() && x.airspeed_mps > 20.0) rls_.update(reg, residual);
     rls_.predict(reg, delta1);
   }
 
@@ -213,7 +217,11 @@ void AsymmetricNdi::step(const StepInputs& in, StepOutputs& out) noexcept {
   const bool saturated =
       allocate(rows, target, s.row_weights, s.damping, s.symmetry_weight, last_u_, lo, hi, d);
 
-  if (s.adaptive && dt > 0.0) {
+  // The attitude network learns only while the surfaces can deliver (no
+  // windup); a throttle at its stop does not stop it.
+  bool surfaces_saturated = false;
+  for (int j = 0; j < 5; ++j) surfaces_saturated = surfaces_saturated || d(j) <= lo(j) + 1e-12 || d(j) >= hi(j) - 1e-12;
+  if (s.adaptive && dt > 0.0 && !surfaces_saturated) {
     RbfOutput e3(3);
     e3 = e_att;
     attitude_nn_.adapt(mu_att, e3, dt);

@@ -190,8 +190,10 @@ void PracticalNdi::step(const StepInputs& in, StepOutputs& out) noexcept {
       e3 = e_w;
       rate_nn_.adapt(mu_w, e3, dt);
     }
-    e3 = e_eta;
-    aero_nn_.adapt(mu_eta, e3, dt);
+    if (!rl.saturated) {
+      e3 = e_eta;
+      aero_nn_.adapt(mu_eta, e3, dt);
+    }
     if (!sl.saturated) {
       RbfOutput e1(1);
       e1(0) = e_v;

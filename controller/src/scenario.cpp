@@ -455,6 +455,9 @@ ControlLimits control_limits(const DesignModel& model, const ControllerScenario&
   l.surface_rad = model.surface_limits_rad();
   if (s.surface_limit_rad > 0.0)
     for (double& v : l.surface_rad) v = std::min(v, s.surface_limit_rad);
+  // A hair inside the limit: the inputs travel as S16 fractions of the data
+  // file's limit, and rounding must not carry a deflection past the authority.
+  for (double& v : l.surface_rad) v -= 2.0e-5;
   l.throttle_min = s.throttle_min;
   l.throttle_max = s.throttle_max;
   return l;
@@ -610,6 +613,9 @@ std::unique_ptr<Strategy> make_strategy(const std::string& name, const DesignMod
   if (name == "ndi") return std::make_unique<SymmetricNdi>(model, symmetric_settings(model, s, false));
   if (name == "asymmetric-adaptive")
     return std::make_unique<AsymmetricNdi>(model, asymmetric_settings(model, s, true));
+  if (name == "asymmetric-ndi")
+    return std::make_unique<AsymmetricNdi>(model, asymmetric_settings(model, s, false));
+  if (name == "practical-ndi") return std::make_unique<PracticalNdi>(model, practical_settings(model, s, false));
   if (name == "practical-adaptive") return std::make_unique<PracticalNdi>(model, practical_settings(model, s, true));
   if (name == "pid") return std::make_unique<PidLaw>(pid_settings(model, s), model.gravity_mps2());
   if (name == "switching") {

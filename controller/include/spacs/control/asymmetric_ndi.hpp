@@ -18,7 +18,8 @@
 //
 // Delta1-hat comes from RLS with a forgetting factor (section 4.2) on the
 // measured model residual x1-dot(measured) - x1-dot(model, actual deflections),
-// with an RBF basis of alpha as regressor; Delta2 (the attitude channel) from
+// with mu = [1, the design model's aerodynamic accelerations] as regressor
+// (the estimate then tracks a scaling error of a coefficient group at once); Delta2 (the attitude channel) from
 // the gradient law of eq. 32 as in SymmetricNdi. `adaptive` false disables both.
 #pragma once
 

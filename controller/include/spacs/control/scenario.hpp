@@ -25,8 +25,10 @@
 
 namespace spacs::control {
 
+// INTERFACES.md's strategy names, then the non-adaptive twins of the
+// asymmetric and practical laws (the baselines of their adaptive versions).
 inline constexpr const char* kStrategyNames[] = {"symmetric-adaptive", "asymmetric-adaptive", "practical-adaptive",
-                                                 "ndi", "pid"};
+                                                 "ndi", "pid", "asymmetric-ndi", "practical-ndi"};
 
 struct ScenarioSwitch {
   double time_s = 0.0;
