@@ -21,7 +21,7 @@ PracticalNdiSettings PracticalNdiSettings::defaults(const DesignModel& model) {
 
 Eigen::Vector3d pursuit_acceleration(const PursuitSettings& s, const Eigen::Vector3d& r_o, const Eigen::Vector3d& r_o_dot,
                                      const Eigen::Vector3d& v) noexcept {
-  const double r = std::max(r_o.norm(), 1.0);
+  const double r = std::max(r_o.norm(), std::max(s.min_range_m, 1.0));
   const double speed = v.norm();
   // Sliding surface s = r_o x v (zero when v points along the LOS).
   const Eigen::Vector3d sl = r_o.cross(v);
@@ -154,6 +154,13 @@ void PracticalNdi::step(const StepInputs& in, StepOutputs& out) noexcept {
   Eigen::Vector3d w_c = a_eta.partialPivLu().solve(eta_dot_des - f_eta);
   if (!w_c.allFinite()) w_c = x.w_NB_B;
   w_c = w_c.cwiseMax(-s.max_rate_cmd_radps).cwiseMin(s.max_rate_cmd_radps);
+  // Coordination with the roll rate the aircraft actually has: the beta row
+  // solved for r with the measured p and q, so that a roll that lags its
+  // command (ailerons at their stops) does not leave the yaw rate behind.
+  if (std::abs(a_eta(1, 2)) > 1e-6) {
+    const double r_c = (eta_dot_des(1) - f_eta(1) - a_eta(1, 0) * x.w_NB_B(0) - a_eta(1, 1) * x.w_NB_B(1)) / a_eta(1, 2);
+    if (std::isfinite(r_c)) w_c(2) = std::clamp(r_c, -s.max_rate_cmd_radps(2), s.max_rate_cmd_radps(2));
+  }
   const Eigen::Vector3d w_c_dot = rate_cmd_dot_.step(w_c, dt, s.rate_cmd_filter_s);
 
   // C1: inner loop.

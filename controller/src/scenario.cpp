@@ -559,7 +559,8 @@ PracticalNdiSettings practical_settings(const DesignModel& model, const Controll
   st.max_bank_rad = r.positive("max_bank_deg", st.max_bank_rad / kDeg) * kDeg;
   if (r.has("pursuit")) {
     Reader p = r.sub("pursuit");
-    p.allow({"k1_per_s2", "k2", "k3", "boundary_layer", "max_accel_mps2"});
+    p.allow({"k1_per_s2", "k2", "k3", "boundary_layer", "max_accel_mps2", "min_range_m"});
+    st.pursuit.min_range_m = p.nonneg("min_range_m", st.pursuit.min_range_m);
     st.pursuit.k1_per_s2 = p.nonneg("k1_per_s2", st.pursuit.k1_per_s2);
     st.pursuit.k2 = p.nonneg("k2", st.pursuit.k2);
     st.pursuit.k3 = p.nonneg("k3", st.pursuit.k3);

@@ -36,6 +36,7 @@ struct PursuitSettings {
   double k3 = 0.2;                // K3 (exponent of |s|)
   double boundary_layer = 2.0e4;  // phi of sat(s/phi), m^2/s
   double max_accel_mps2 = 70.0;   // |a_c| cap
+  double min_range_m = 500.0;     // the 1/r and 1/r^2 gains saturate inside this range
 };
 
 struct PidGains {
