@@ -29,6 +29,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::optional<double> duration_s;
   std::optional<double> dt_s;
+  std::optional<double> speed;  // pacing cap (lockstep, freerun) or initial sim rate (realtime)
   double lockstep_timeout_s = 2.0;
   double lockstep_start_timeout_s = 30.0;
 };

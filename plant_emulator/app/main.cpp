@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", run.duration_s, "simulated time to run (default: the scenario's, else until stopped)")
       ->check(CLI::PositiveNumber);
   app.add_option("--dt-s", run.dt_s, "integration step (default: the scenario's, else 0.001 s)")->check(CLI::PositiveNumber);
+  app.add_option("--speed", run.speed,
+                 "lockstep/freerun: run at most N times real time (same trajectory at any speed); "
+                 "realtime: the initial sim rate (0x0C1A)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--lockstep-timeout-s", run.lockstep_timeout_s,
                  "lockstep watchdog: exit 3 when the controller does not acknowledge a frame in time")
       ->capture_default_str()

@@ -97,6 +97,7 @@ int run_simulator(const RunOptions& o) {
   SimulatorOptions so;
   so.mode = mode;
   so.obey_pause = mode == offsets::SimMode::kRealtime;
+  if (mode == offsets::SimMode::kRealtime && o.speed) so.initial_sim_rate = *o.speed;
   if (!o.truth_log.empty()) so.truth_log = o.truth_log;
   so.truth_log_stride = o.truth_log_stride;
   std::unique_ptr<Simulator> sim_ptr;
@@ -117,6 +118,12 @@ int run_simulator(const RunOptions& o) {
 
   install_signal_handlers();
   const auto wall_start = std::chrono::steady_clock::now();
+  // --speed in lockstep and freerun: never run ahead of speed x real time.
+  const auto cap_pace = [&] {
+    if (!o.speed || mode == offsets::SimMode::kRealtime) return;
+    std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                   std::chrono::duration<double>(sim.time_s() / *o.speed)));
+  };
   if (sim.start() != StepStatus::kOk) return host_lost(sim, "publishing");
 
   std::uint64_t overruns = 0;
@@ -147,10 +154,12 @@ int run_simulator(const RunOptions& o) {
         return kExitPeerLost;
       }
       if (sim.step() == StepStatus::kHostLost) return host_lost(sim, "after");
+      cap_pace();
     }
   } else if (mode == offsets::SimMode::kFreerun) {
     while (!sim.finished() && !g_stop.load()) {
       if (sim.step() == StepStatus::kHostLost) return host_lost(sim, "after");
+      cap_pace();
     }
   } else {
     using clock = std::chrono::steady_clock;

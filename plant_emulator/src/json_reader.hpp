@@ -169,11 +169,12 @@ class JsonNode {
     return out;
   }
 
-  // Fails on any key of this object not in `allowed` (catches typos).
+  // Fails on any key of this object not in `allowed` (catches typos). The
+  // documentation keys note, notes, description and comment are allowed everywhere.
   void allow_only(std::initializer_list<std::string_view> allowed) const {
     expect_object();
     for (auto it = value_->begin(); it != value_->end(); ++it) {
-      bool ok = false;
+      bool ok = it.key() == "note" || it.key() == "notes" || it.key() == "description" || it.key() == "comment";
       for (std::string_view a : allowed) ok = ok || a == it.key();
       if (!ok) {
         std::string list;

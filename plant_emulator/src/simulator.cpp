@@ -258,7 +258,7 @@ bool Simulator::publish(bool initial) noexcept {
     char path[256] = {};
     std::strncpy(path, model_.source_file().c_str(), sizeof path - 1);
     fs_.write(address(OffsetId::kAirFilePath), sizeof path, path);
-    w(OffsetId::kSimRate, 1.0);
+    w(OffsetId::kSimRate, options_.initial_sim_rate);
     w(OffsetId::kSpacsLockstepAck, 0.0);
   }
 

@@ -20,3 +20,6 @@ target_compile_definitions(plant_process_test PRIVATE
   SPACS_PLANT_EXE="$<TARGET_FILE:spacs-plant>" SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>"
   SPACS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 add_dependencies(plant_process_test spacs-plant spacs-bridge)
+
+# Its own binary: it replaces the global operator new.
+spacs_add_gtest(plant_allocation_test SOURCES allocation_test.cpp LIBS spacs::plant_sim)

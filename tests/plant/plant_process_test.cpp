@@ -184,6 +184,15 @@ TEST_F(PlantProcessTest, FreerunRunsToTheDuration) {
   }
 }
 
+TEST_F(PlantProcessTest, SpeedCapsFreerunAtAMultipleOfRealTime) {
+  const auto start = std::chrono::steady_clock::now();
+  Child p = plant({"--aircraft", "f16", "--mode", "freerun", "--duration-s", "1.0", "--speed", "4"});
+  EXPECT_EQ(wait_exit(p, std::chrono::seconds(20)), 0) << slurp(p.err);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GT(wall, 0.24) << "1 s of sim time at 4x";
+  EXPECT_EQ(read(OffsetId::kSpacsFrameCounter), 1001.0);
+}
+
 TEST_F(PlantProcessTest, RealtimeFollowsTheWallClockAndThePause) {
   const auto start = std::chrono::steady_clock::now();
   Child p = plant({"--aircraft", "su30mka", "--mode", "realtime", "--duration-s", "1.0"});
