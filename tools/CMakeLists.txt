@@ -7,7 +7,9 @@ add_executable(spacs
   cli/child_process.cpp
   cli/log_command.cpp
   cli/log_decoding.cpp
-  cli/log_diff_command.cpp)
+  cli/log_diff_command.cpp
+  cli/replay_command.cpp
+  cli/watch_command.cpp)
 target_include_directories(spacs PRIVATE cli)
 target_link_libraries(spacs PRIVATE spacs::bridge spacs::plant spacs::plant_sim spacs::controller CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog)

@@ -52,4 +52,13 @@ SPACS_FSUIPC="shm://$instance" "$client" write 0x0000BEEF
 SPACS_FSUIPC="shm://$instance" "$client" read 0x0000BEEF
 kill -TERM $daemon; wait $daemon
 expect 1 "differ" -- "$spacs" log diff "$work/run.sol" "$work/other.sol"
+
+# offsets watch: one refresh against a live bridge, in SI and raw.
+"$bridge" --instance "$instance" 2>/dev/null &
+daemon=$!
+for _ in $(seq 50); do [ -e "/dev/shm/spacs-$instance" ] && break; sleep 0.05; done
+expect 0 "fsuipc_version .* raw 964689921" -- "$spacs" offsets watch --fsuipc "shm://$instance" --count 1 fsuipc_version 0x0578
+expect 2 "not a catalog offset" -- "$spacs" offsets watch --fsuipc "shm://$instance" --count 1 nonsense
+kill -TERM $daemon; wait $daemon
+expect 3 "no spacs-bridge is serving" -- "$spacs" offsets watch --fsuipc "shm://$instance" --count 1
 echo "log CLI checks passed"

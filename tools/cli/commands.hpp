@@ -16,5 +16,8 @@ void add_run_command(CLI::App& app, Action& action);  // run and demo
 void add_log_command(CLI::App& app, Action& action);
 // Subcommands of `spacs log`.
 void add_log_diff_command(CLI::App& log_cmd, Action& action);
+void add_log_replay_command(CLI::App& log_cmd, Action& action);
+// Subcommands of `spacs offsets`.
+void add_watch_command(CLI::App& offsets_cmd, Action& action);
 
 }  // namespace spacs::tools

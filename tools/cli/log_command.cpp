@@ -296,6 +296,7 @@ void add_log_command(CLI::App& app, Action& action) {
   csv->callback([&action, csv_path, csv_options] { action = [=] { return log_csv(*csv_path, *csv_options); }; });
 
   add_log_diff_command(*log_cmd, action);
+  add_log_replay_command(*log_cmd, action);
 }
 
 }  // namespace spacs::tools

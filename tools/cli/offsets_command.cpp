@@ -100,6 +100,7 @@ void add_offsets_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"table", "csv", "json"}))
       ->capture_default_str();
   list->callback([&action, format] { action = [format] { return list_offsets(*format); }; });
+  add_watch_command(*offsets_cmd, action);
 }
 
 }  // namespace spacs::tools

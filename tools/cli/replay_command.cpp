@@ -1,0 +1,139 @@
+// spacs log replay --controller FILE | --plant FILE [--tolerance NAME=VALUE ...]
+//
+// Rebuilds the run from the log header (scenario, strategy, seed) and drives
+// a fresh controller session (--controller), or a fresh simulator (--plant),
+// through the replay:FILE transport: it is served the recorded replies, and
+// every batch it issues is compared with the recorded one (ReplayConnection).
+// Needs nothing but the log (and the scenario and aircraft files it names).
+// Exit 0 when it reproduces the recording, 1 with a readable difference
+// otherwise, 2 for a bad or damaged log.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "log_decoding.hpp"
+#include "spacs/bridge/client.hpp"
+#include "spacs/bridge/replay_transport.hpp"
+#include "spacs/control/scenario.hpp"
+#include "spacs/control/session.hpp"
+#include "spacs/plant/aircraft_model.hpp"
+#include "spacs/plant/scenario.hpp"
+#include "spacs/plant/simulator.hpp"
+
+namespace spacs::tools {
+namespace {
+
+struct ReplayArgs {
+  std::string controller_log;
+  std::string plant_log;
+  std::vector<std::string> tolerances;
+};
+
+// Where the recorded run's scenario is: the file named in the header, or the
+// scenario by name when the file has moved (a golden log from another tree).
+std::filesystem::path recorded_scenario(const nlohmann::json& meta) {
+  const std::string file = meta.value("scenario_file", "");
+  if (!file.empty() && std::filesystem::exists(file)) return file;
+  const std::string name = meta.value("scenario", "");
+  if (name.empty()) throw std::runtime_error("the log header names no scenario: it cannot be replayed");
+  return control::scenario_file(name);
+}
+
+int report(const bridge::ReplayReport& r, const char* who) {
+  std::printf("%s: %s\n", who, bridge::describe(r).c_str());
+  return r.reproduced() ? 0 : 1;
+}
+
+int replay_controller(const std::string& path, const bridge::ReplayOptions& base) {
+  bridge::ReplayOptions options = base;
+  options.client_name = "spacs-controller";
+  auto connection = std::make_unique<bridge::ReplayConnection>(path, bridge::ClientRole::kClient, options);
+  bridge::ReplayConnection& replay = *connection;
+  const nlohmann::json meta = nlohmann::json::parse(replay.header().metadata_json, nullptr, false);
+  if (meta.is_discarded()) throw std::runtime_error(path + ": the header's metadata is not JSON");
+  const control::ControllerScenario scenario = control::load_scenario(recorded_scenario(meta));
+  bridge::FsuipcClient client(std::move(connection));
+  if (client.handshake() != bridge::Status::kOk) throw std::runtime_error(path + ": the recorded Open handshake failed");
+  control::SessionOptions session_options;
+  session_options.strategy = meta.value("strategy", scenario.strategy);
+  session_options.seed = meta.value("seed", scenario.seed);
+  session_options.lockstep = meta.value("mode", "lockstep") != "realtime";
+  control::ControllerSession session(scenario, session_options, client);
+  spdlog::info("replaying {} ({} recorded batches) into a fresh {} controller", path,
+               replay.report().recorded_batches, session.strategy_name());
+  while (!replay.report().exhausted && !session.done() && !session.failed()) {
+    if (session_options.lockstep) {
+      session.wait_for_frame(std::chrono::seconds(1));
+    } else {
+      session.tick();
+    }
+  }
+  return report(replay.report(), "controller");
+}
+
+int replay_plant(const std::string& path, const bridge::ReplayOptions& base) {
+  bridge::ReplayOptions options = base;
+  options.client_name = "spacs-plant";
+  auto connection = std::make_unique<bridge::ReplayConnection>(path, bridge::ClientRole::kSimulator, options);
+  bridge::ReplayConnection& replay = *connection;
+  const nlohmann::json meta = nlohmann::json::parse(replay.header().metadata_json, nullptr, false);
+  if (meta.is_discarded()) throw std::runtime_error(path + ": the header's metadata is not JSON");
+  plant::PlantScenario scenario = plant::load_plant_scenario(recorded_scenario(meta));
+  scenario.seed = meta.value("seed", scenario.seed);
+  plant::LoadOptions load;
+  load.mass_option = scenario.mass_option;
+  load.mass_kg = scenario.mass_kg;
+  load.xcg = scenario.xcg;
+  const plant::AircraftModel nominal = plant::AircraftModel::load(
+      scenario.aircraft.empty() ? meta.value("aircraft", "su30mka") : scenario.aircraft, load);
+  bridge::FsuipcClient client(std::move(connection));
+  if (client.handshake() != bridge::Status::kOk) throw std::runtime_error(path + ": the recorded Open handshake failed");
+  plant::SimulatorOptions sim_options;
+  const std::string mode = meta.value("mode", "lockstep");
+  sim_options.mode = mode == "realtime" ? offsets::SimMode::kRealtime : offsets::SimMode::kLockstep;
+  sim_options.obey_pause = mode == "realtime";
+  plant::Simulator sim(nominal, scenario, sim_options, client);
+  spdlog::info("replaying {} ({} recorded batches) into a fresh plant", path, replay.report().recorded_batches);
+  sim.start();
+  while (!replay.report().exhausted && !sim.finished()) {
+    if (sim.step() != plant::StepStatus::kOk) break;
+  }
+  return report(replay.report(), "plant");
+}
+
+int run_replay(const ReplayArgs& args) {
+  bridge::ReplayOptions options;
+  try {
+    options.tolerance_si = parse_tolerances(args.tolerances);
+    if (!args.controller_log.empty()) return replay_controller(args.controller_log, options);
+    return replay_plant(args.plant_log, options);
+  } catch (const std::exception& e) {
+    spdlog::error("log replay: {}", e.what());
+    return 2;
+  }
+}
+
+}  // namespace
+
+void add_log_replay_command(CLI::App& log_cmd, Action& action) {
+  CLI::App* replay = log_cmd.add_subcommand(
+      "replay", "re-run the controller or the plant against a recording; exit 1 when it does not reproduce it");
+  auto args = std::make_shared<ReplayArgs>();
+  auto* controller = replay->add_option("--controller", args->controller_log, "log whose controller to replay");
+  auto* plant = replay->add_option("--plant", args->plant_log, "log whose plant to replay");
+  controller->excludes(plant);
+  replay->add_option("--tolerance", args->tolerances, "NAME=VALUE: allowed difference in SI units for an offset");
+  replay->callback([&action, args] {
+    if (args->controller_log.empty() && args->plant_log.empty()) {
+      throw CLI::RequiredError("--controller FILE or --plant FILE");
+    }
+    action = [args] { return run_replay(*args); };
+  });
+}
+
+}  // namespace spacs::tools
