@@ -167,7 +167,8 @@ MetricsResult MetricsAccumulator::finish(const std::vector<Bound>& bounds) const
         }
       }
     } else {
-      const Eigen::Vector3d change = history_.back().ref - history_.front().ref;
+      // The commanded change: from the initial attitude to the final reference.
+      const Eigen::Vector3d change = history_.back().ref - history_.front().att;
       int ch = 0;
       change.cwiseAbs().maxCoeff(&ch);
       const double total = change(ch);

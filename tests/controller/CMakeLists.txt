@@ -10,3 +10,10 @@ add_executable(controller_loop_tool loop_tool.cpp)
 target_link_libraries(controller_loop_tool PRIVATE spacs::controller spacs::plant_sim)
 target_include_directories(controller_loop_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 spacs_target_warnings(controller_loop_tool)
+
+spacs_add_gtest(controller_unit_test
+  SOURCES ndi_test.cpp adaptive_test.cpp identification_test.cpp metrics_scenario_test.cpp session_test.cpp
+  LIBS spacs::controller spacs::plant_sim nlohmann_json::nlohmann_json
+  TIMEOUT 300)
+target_include_directories(controller_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(controller_unit_test PRIVATE SPACS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,7 +15,8 @@
 //  max_attitude_error_deg, max_speed_error_mps: the largest error after
 //    evaluate_after_s (the scenario's "after 2 s").
 //  response_time_s: the time at which the attitude channel with the largest
-//    commanded change first covers 90 % of that change; for a pursuit, the
+//    commanded change (initial attitude to final reference) first covers 90 %
+//    of that change; for a pursuit, the
 //    time at which the angle between the velocity and the line of sight first
 //    falls below 10 deg.
 //  post_stall_recovery_time_s: from the first time alpha exceeds stall_alpha_deg

@@ -1,0 +1,153 @@
+// ControllerSession over the `local` transport with a scripted plant (a
+// simulator-role client writing frames): the lockstep hand-off, the 0x310A
+// refresh on sim time, the liveness counter, the command encoding, and the
+// failsafe (hold after 20 frame periods, stop after 1 s) in realtime mode.
+#include <gtest/gtest.h>
+
+#include "spacs/control/session.hpp"
+#include "spacs/offsets/geodesy.hpp"
+#include "support/closed_loop.hpp"
+
+namespace spacs::control {
+namespace {
+
+using offsets::OffsetId;
+
+struct ScriptedPlant {
+  explicit ScriptedPlant(const std::string& uri) {
+    bridge::ConnectOptions o;
+    o.role = bridge::ClientRole::kSimulator;
+    o.application_name = "scripted-plant";
+    auto opened = bridge::FsuipcClient::open(uri, o);
+    client = std::move(opened.client);
+  }
+  void publish(std::uint32_t frame, double t) {
+    bridge::FsuipcClient& c = *client;
+    const offsets::LocalTangentFrame ltf({0.6, 0.05});
+    const offsets::GeodeticPosition g = ltf.to_geodetic({200.0 * t, 0.0});
+    c.write(OffsetId::kLatitude, g.latitude_rad);
+    c.write(OffsetId::kLongitude, g.longitude_rad);
+    c.write(OffsetId::kAltitude, 5000.0);
+    c.write(OffsetId::kPitch, 0.02);
+    c.write(OffsetId::kVelocityBodyX, 200.0);
+    c.write(OffsetId::kAirVelocityBodyX, 200.0);
+    c.write(OffsetId::kAirVelocityBodyZ, 4.0);
+    c.write(OffsetId::kAmbientDensity, 0.736);
+    c.write(OffsetId::kEngine1JetThrust, 20000.0);
+    c.write(OffsetId::kEngine2JetThrust, 20000.0);
+    c.write(OffsetId::kSpacsSimTime, t);
+    c.write(OffsetId::kSpacsFrameCounter, frame);
+    c.write(OffsetId::kSpacsLockstepFrame, frame);  // the doorbell, last
+    ASSERT_EQ(c.process(), bridge::Status::kOk);
+  }
+  double read(OffsetId id) {
+    double v = 0.0;
+    client->read(id, v);
+    EXPECT_EQ(client->process(), bridge::Status::kOk);
+    return v;
+  }
+  std::unique_ptr<bridge::FsuipcClient> client;
+};
+
+std::unique_ptr<bridge::FsuipcClient> controller_client(const std::string& uri) {
+  bridge::ConnectOptions o;
+  o.application_name = "spacs-controller";
+  return bridge::FsuipcClient::open(uri, o).client;
+}
+
+TEST(ControllerSession, LockstepAcksEachFrameAndRefreshesTheDisconnectOnSimTime) {
+  const std::string uri = testing::unique_local_uri("session");
+  ScriptedPlant plant(uri);
+  auto ctl = controller_client(uri);
+  const ControllerScenario sc = load_scenario(std::string("cobra"));
+  SessionOptions opt;
+  opt.lockstep = true;
+  ControllerSession session(sc, opt, *ctl);
+  EXPECT_EQ(session.poll(), ControllerSession::Result::kIdle);  // nothing published yet
+  plant.publish(1, 0.0);
+  EXPECT_EQ(session.poll(), ControllerSession::Result::kStepped);
+  EXPECT_EQ(session.poll(), ControllerSession::Result::kIdle);  // the same frame is handled once
+  EXPECT_EQ(plant.read(OffsetId::kSpacsLockstepAck), 1.0);
+  EXPECT_EQ(plant.read(OffsetId::kSpacsControllerStep), 1.0);
+  EXPECT_EQ(plant.read(OffsetId::kAxisDisconnect), 15.0);  // elevator, aileron, rudder, all throttles
+  EXPECT_EQ(plant.read(OffsetId::kSpacsAxisDisconnectWrites), 1.0);
+  // The asymmetric law drives the split surfaces: enable bits and inputs.
+  EXPECT_EQ(plant.read(OffsetId::kSpacsSplitEnable), 3.0);
+  const double le = plant.read(OffsetId::kSpacsLeftElevatorInput);
+  EXPECT_GE(le, -1.0);
+  EXPECT_LE(le, 1.0);
+  // 0x310A is rewritten every 5 s of sim time, not every step.
+  std::uint32_t frame = 1;
+  for (double t = 0.001; t < 5.0005; t += 0.001) {
+    plant.publish(++frame, t);
+    ASSERT_NE(session.poll(), ControllerSession::Result::kFailed) << session.failure();
+    if (t < 4.999) {
+      ASSERT_EQ(plant.read(OffsetId::kSpacsAxisDisconnectWrites), 1.0) << "t " << t;
+    }
+  }
+  EXPECT_EQ(plant.read(OffsetId::kSpacsAxisDisconnectWrites), 2.0);
+  EXPECT_EQ(plant.read(OffsetId::kSpacsLockstepAck), static_cast<double>(frame));
+  EXPECT_NEAR(session.sim_time_s(), 5.0, 1e-9);
+}
+
+TEST(ControllerSession, RealtimeFailsafeHoldsThenStopsNamingTheCause) {
+  const std::string uri = testing::unique_local_uri("failsafe");
+  ScriptedPlant plant(uri);
+  auto ctl = controller_client(uri);
+  const ControllerScenario sc = load_scenario(std::string("herbst-case2"));
+  SessionOptions opt;
+  opt.lockstep = false;
+  opt.realtime_period_s = 0.001;
+  ControllerSession session(sc, opt, *ctl);
+  plant.publish(1, 0.0);
+  EXPECT_EQ(session.tick(), ControllerSession::Result::kStepped);
+  const double elevator = plant.read(OffsetId::kElevatorInput);
+  int k = 1;
+  for (; k < 20; ++k) EXPECT_EQ(session.tick(), ControllerSession::Result::kIdle) << k;
+  EXPECT_EQ(session.tick(), ControllerSession::Result::kHolding);  // 20 frame periods
+  EXPECT_EQ(plant.read(OffsetId::kElevatorInput), elevator);     // the last command, held
+  ControllerSession::Result r = ControllerSession::Result::kHolding;
+  for (k = 21; k < 2000 && r == ControllerSession::Result::kHolding; ++k) r = session.tick();
+  EXPECT_EQ(r, ControllerSession::Result::kFailed);
+  EXPECT_EQ(k, 1001);  // 1 s of 1 ms ticks
+  EXPECT_TRUE(session.failed());
+  EXPECT_NE(session.failure().find("plant stopped publishing frames (last frame 1 at t=0.000 s)"), std::string::npos)
+      << session.failure();
+  EXPECT_TRUE(session.finish().diverged);
+}
+
+TEST(ControllerSession, SameSeedGivesBitIdenticalCommands) {
+  auto run = [](std::vector<double>& out) {
+    const std::string uri = testing::unique_local_uri("determinism");
+    bridge::ConnectOptions po;
+    po.role = bridge::ClientRole::kSimulator;
+    auto pc = bridge::FsuipcClient::open(uri, po);
+    auto cc = controller_client(uri);
+    const ControllerScenario sc = load_scenario(std::string("herbst-case1"));
+    plant::PlantScenario ps = plant::load_plant_scenario(sc.file);
+    plant::LoadOptions lo;
+    lo.mass_option = "gross";
+    const plant::AircraftModel nominal = plant::AircraftModel::load("su30mka", lo);
+    plant::SimulatorOptions so;
+    so.mode = offsets::SimMode::kLockstep;
+    plant::Simulator sim(nominal, ps, so, *pc.client);
+    SessionOptions opt;
+    ControllerSession session(sc, opt, *cc);
+    sim.start();
+    for (int k = 0; k < 3000; ++k) {
+      session.poll();
+      const SurfaceArray& s = session.last_output().command.surfaces_rad;
+      out.insert(out.end(), s.begin(), s.end());
+      out.push_back(session.last_output().command.throttle);
+      sim.step();
+    }
+  };
+  std::vector<double> a, b;
+  run(a);
+  run(b);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(double)));
+}
+
+}  // namespace
+}  // namespace spacs::control
