@@ -242,7 +242,7 @@ void Simulator::compute_outputs() noexcept {
   o.w_dot_B_radps2 = dx.body.w_dot_B;
 }
 
-bool Simulator::publish(bool initial) noexcept {
+bool Simulator::publish(bool initial, bool republish) noexcept {
   const Outputs& o = *outputs_;
   const AirData& air = o.d.fm.air;
   const RigidBodyState& b = state_.body;
@@ -262,8 +262,8 @@ bool Simulator::publish(bool initial) noexcept {
     w(OffsetId::kSpacsLockstepAck, 0.0);
   }
 
-  // Position and attitude (when paused, the frame is republished as it was).
-  if (!paused_) {
+  // Position and attitude (a republished frame keeps what the offsets hold).
+  if (!republish) {
     const EulerAngles e = euler_from_quaternion(b.q_NB);
     const Eigen::Vector3d v_N = b.q_NB * b.v_NB_B;
     const offsets::GeodeticPosition geo = frame_ref_.to_geodetic(
@@ -436,7 +436,7 @@ StepStatus Simulator::start() noexcept {
   frame_ = 1;
   time_s_ = 0.0;
   compute_outputs();
-  if (!publish(true)) return StepStatus::kHostLost;
+  if (!publish(true, false)) return StepStatus::kHostLost;
   log_truth();
   return StepStatus::kOk;
 }
@@ -449,13 +449,13 @@ StepStatus Simulator::step() noexcept {
   paused_ = options_.obey_pause && in.pause != 0.0;
   if (paused_) {
     sim_rate_ = std::clamp(in.sim_rate, 1.0 / 128.0, 128.0);
-    return publish(false) ? StepStatus::kOk : StepStatus::kHostLost;
+    return publish(false, true) ? StepStatus::kOk : StepStatus::kHostLost;
   }
   arbitrate(in);
   integrate();
   if (scenario_.duration_s && time_s_ >= *scenario_.duration_s - 0.5 * dt_s_) finished_ = true;
   compute_outputs();
-  if (!publish(false)) return StepStatus::kHostLost;
+  if (!publish(false, false)) return StepStatus::kHostLost;
   log_truth();
   return StepStatus::kOk;
 }
@@ -464,10 +464,7 @@ StepStatus Simulator::stop() noexcept {
   if (frame_ == 0) return StepStatus::kStopped;
   const bool was = finished_;
   finished_ = true;
-  const bool was_paused = paused_;
-  paused_ = true;  // republish the frame as it is, with the stopped bit
-  const bool ok = publish(false);
-  paused_ = was_paused;
+  const bool ok = publish(false, true);
   if (truth_log_) truth_log_->flush();
   if (!ok) return StepStatus::kHostLost;
   return was ? StepStatus::kStopped : StepStatus::kOk;

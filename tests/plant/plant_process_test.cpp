@@ -236,7 +236,9 @@ TEST_F(PlantProcessTest, ASignalStopsThePlantCleanly) {
   while (read(OffsetId::kSpacsFrameCounter) < 1000.0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   kill(p.pid, SIGTERM);
   EXPECT_EQ(wait_exit(p, std::chrono::seconds(10)), 0) << slurp(p.err);
-  EXPECT_NE(static_cast<int>(read(OffsetId::kSpacsSimStatus)) & offsets::kSimStopped, 0);
+  const int status = static_cast<int>(read(OffsetId::kSpacsSimStatus));
+  EXPECT_NE(status & offsets::kSimStopped, 0);
+  EXPECT_EQ(status & offsets::kSimPaused, 0);
 }
 
 // ---- the query interface -----------------------------------------------------------

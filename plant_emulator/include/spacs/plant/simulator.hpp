@@ -112,7 +112,8 @@ class Simulator {
   void arbitrate(const Inputs& in) noexcept;
   void integrate() noexcept;
   void compute_outputs() noexcept;
-  bool publish(bool initial) noexcept;
+  // `republish`: write the frame as it was (paused, stopping): no new state, no sensor draws.
+  bool publish(bool initial, bool republish) noexcept;
   void log_truth() noexcept;
 
   AircraftModel model_;
