@@ -83,7 +83,8 @@ void AircraftModel::compute_air_data(const RigidBodyState& body, const Eigen::Ma
 }
 
 void AircraftModel::evaluate_loads(const AirData& air, double altitude_m, double power_pct,
-                                   const Controls& controls, ForcesMoments& out) const noexcept {
+                                   const Controls& controls, ForcesMoments& out,
+                                   std::optional<double> thrust_override_n) const noexcept {
   out.air = air;
   PropulsionInputs pin;
   pin.throttle = controls.throttle;
@@ -92,7 +93,7 @@ void AircraftModel::evaluate_loads(const AirData& air, double altitude_m, double
   pin.mach = air.mach;
   pin.density_ratio = air.atmosphere.density_kgpm3 / kIsaSeaLevelDensityKgpm3;
   engine_->evaluate(pin, out.propulsion);
-  out.thrust_n = out.propulsion.thrust_n * dispersion_.thrust;
+  out.thrust_n = thrust_override_n ? *thrust_override_n : out.propulsion.thrust_n * dispersion_.thrust;
 
   const double qbar = air.dynamic_pressure_pa;
   const double qs = qbar * geometry_.wing_area_m2;
@@ -150,8 +151,57 @@ void AircraftModel::forces_moments(const FlightCondition& fc, const Controls& co
   air.beta_rad = fc.beta_rad;
   air.mach = fc.airspeed_mps / air.atmosphere.speed_of_sound_mps;
   air.dynamic_pressure_pa = 0.5 * air.atmosphere.density_kgpm3 * fc.airspeed_mps * fc.airspeed_mps;
-  evaluate_loads(air, fc.altitude_m, fc.power_pct, controls, out);
+  evaluate_loads(air, fc.altitude_m, fc.power_pct, controls, out, fc.thrust_n);
   out.m_B_nm += out.m_per_alpha_dot_B * fc.alpha_dot_radps;
+}
+
+FlightCondition FlightCondition::from_air_velocity(const Eigen::Vector3d& v_air_B_mps,
+                                                   const Eigen::Vector3d& w_air_B_radps, double altitude_m,
+                                                   double power_pct) noexcept {
+  FlightCondition fc;
+  fc.airspeed_mps = v_air_B_mps.norm();
+  fc.alpha_rad = std::atan2(v_air_B_mps.z(), v_air_B_mps.x());
+  fc.beta_rad =
+      fc.airspeed_mps > 1.0e-9 ? std::asin(std::clamp(v_air_B_mps.y() / fc.airspeed_mps, -1.0, 1.0)) : 0.0;
+  fc.w_air_B_radps = w_air_B_radps;
+  fc.altitude_m = altitude_m;
+  fc.power_pct = power_pct;
+  return fc;
+}
+
+ControlJacobian AircraftModel::control_jacobian(const FlightCondition& fc, const Controls& controls,
+                                                double step_rad) const noexcept {
+  ControlJacobian j;
+  ForcesMoments plus;
+  ForcesMoments minus;
+  const auto column = [&](int c) {
+    Eigen::Matrix<double, 6, 1> d;
+    d << plus.f_B_n - minus.f_B_n, plus.m_B_nm - minus.m_B_nm;
+    j.col(c) = d;
+  };
+  for (Surface s : kSurfaces) {
+    Controls up = controls;
+    Controls down = controls;
+    up.surfaces[s] += step_rad;
+    down.surfaces[s] -= step_rad;
+    forces_moments(fc, up, plus);
+    forces_moments(fc, down, minus);
+    column(static_cast<int>(index_of(s)));
+    j.col(static_cast<int>(index_of(s))) /= 2.0 * step_rad;
+  }
+  // Throttle: through the settled engine (power = steady power of the throttle).
+  const double h = 0.01;
+  FlightCondition up = fc;
+  FlightCondition down = fc;
+  up.power_pct = steady_power_pct(controls.throttle + h);
+  down.power_pct = steady_power_pct(controls.throttle - h);
+  up.thrust_n.reset();
+  down.thrust_n.reset();
+  forces_moments(up, controls, plus);
+  forces_moments(down, controls, minus);
+  column(static_cast<int>(kSurfaceCount));
+  j.col(static_cast<int>(kSurfaceCount)) /= 2.0 * h;
+  return j;
 }
 
 ForcesMoments AircraftModel::forces_moments(const FlightCondition& fc, const Controls& controls) const noexcept {
@@ -167,7 +217,7 @@ void AircraftModel::derivative(const AircraftState& x, const Controls& controls,
   compute_air_data(x.body, R_NB, env, air);
   ForcesMoments local_fm;
   ForcesMoments& fm = outputs != nullptr ? outputs->fm : local_fm;
-  evaluate_loads(air, -x.body.p_NB_N.z(), x.power_pct, controls, fm);
+  evaluate_loads(air, -x.body.p_NB_N.z(), x.power_pct, controls, fm, std::nullopt);
 
   const Eigen::Vector3d g_N(0.0, 0.0, gravity_mps2_);
   RigidBodyInputs in;

@@ -382,7 +382,7 @@ bool Simulator::publish(bool initial, bool republish) noexcept {
   w(OffsetId::kAmbientDensity, atm.density_kgpm3);
   w(OffsetId::kAmbientPressure, atm.pressure_pa);
   w(OffsetId::kQnh, kIsaSeaLevelPressurePa);
-  w(OffsetId::kWindSpeed, std::hypot(scenario_.wind.speed_mps, 0.0));
+  w(OffsetId::kWindSpeed, scenario_.wind.speed_mps);
   w(OffsetId::kWindDirection, wrap_two_pi(scenario_.wind.from_rad));
 
   // Time of day: the run starts at 12:00:00 Zulu; local time by the origin's longitude.

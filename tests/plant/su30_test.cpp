@@ -347,3 +347,63 @@ TEST(PlantSu30Test, HeldPullUpFrom295MpsStallsIntoADeepStall) {
 
 }  // namespace
 }  // namespace spacs::plant
+
+namespace spacs::plant {
+namespace {
+
+TEST(PlantSu30Test, ControlJacobianIsTheDataFilesControlDerivatives) {
+  // Attached flow at small alpha: the effectiveness of each surface is the
+  // appendix coefficient times qbar S (b or c) and the mixing factor 1/2.
+  FlightCondition fc;
+  fc.airspeed_mps = 250.0;
+  fc.alpha_rad = 0.03;
+  fc.altitude_m = 5000.0;
+  fc.power_pct = 20.0;
+  Controls c;
+  const ControlJacobian j = su30().control_jacobian(fc, c);
+  const auto& k = su30_aero().parameters().k;
+  const auto at = [&](AppendixTerm t) { return k[static_cast<std::size_t>(t)]; };
+  const double qs = 0.5 * isa(5000.0).density_kgpm3 * 250.0 * 250.0 * su30().geometry().wing_area_m2;
+  const double b = su30().geometry().span_m;
+  const double cbar = su30().geometry().chord_m;
+  const double eta = 1.0 - su30_aero().separation(0.03) +
+                     su30_aero().separation(0.03) * 0.7 * std::cos(0.03);  // ~1 in attached flow
+  const int le = static_cast<int>(index_of(Surface::kLeftElevator));
+  const int re = static_cast<int>(index_of(Surface::kRightElevator));
+  const int la = static_cast<int>(index_of(Surface::kLeftAileron));
+  const int rd = static_cast<int>(index_of(Surface::kRudder));
+  // Pitch: each elevator is half of delta_e.
+  EXPECT_NEAR(j(4, le), qs * cbar * at(AppendixTerm::kCm4) * 0.5 * eta, 1e-6 * std::fabs(j(4, le)));
+  // Roll: the right elevator is +1/2 of the differential elevator, the left -1/2.
+  EXPECT_NEAR(j(3, re), qs * b * at(AppendixTerm::kCl4) * 0.5, 1e-3 * std::fabs(j(3, re)));
+  EXPECT_NEAR(j(3, le), -j(3, re), 1e-9 * std::fabs(j(3, re)));
+  // The left aileron: -1/2 of delta_a in roll, +1/2 of the flaperon in lift.
+  EXPECT_NEAR(j(3, la), -qs * b * at(AppendixTerm::kCl6) * 0.5, 1e-3 * std::fabs(j(3, la)));
+  EXPECT_NEAR(j(2, la), qs * at(AppendixTerm::kCz6) * 0.5, 1e-3 * std::fabs(j(2, la)));
+  EXPECT_NEAR(j(5, rd), qs * b * at(AppendixTerm::kCn5), 1e-3 * std::fabs(j(5, rd)));
+  // Affine in each control: the finite differences do not depend on the step.
+  const ControlJacobian j2 = su30().control_jacobian(fc, c, 0.05);
+  EXPECT_LT((j2.leftCols<kSurfaceCount>() - j.leftCols<kSurfaceCount>()).norm(), 1e-6 * j.norm());
+  // Throttle: thrust along x only.
+  EXPECT_GT(j(0, static_cast<int>(kSurfaceCount)), 0.0);
+  EXPECT_NEAR(j(4, static_cast<int>(kSurfaceCount)), 0.0, 1e-6);
+}
+
+TEST(PlantSu30Test, FlightConditionFromTheAirVelocity) {
+  const Eigen::Vector3d v(200.0, 10.0, 15.0);
+  const FlightCondition fc = FlightCondition::from_air_velocity(v, Eigen::Vector3d::Zero(), 3000.0, 30.0);
+  EXPECT_NEAR(fc.airspeed_mps, v.norm(), 1e-12);
+  EXPECT_NEAR(fc.alpha_rad, std::atan(15.0 / 200.0), 1e-12);
+  EXPECT_NEAR(fc.beta_rad, std::asin(10.0 / v.norm()), 1e-12);
+  // A thrust override replaces the engine's thrust and nothing else.
+  FlightCondition with = fc;
+  with.thrust_n = 50000.0;
+  Controls c;
+  const ForcesMoments a = su30().forces_moments(fc, c);
+  const ForcesMoments b = su30().forces_moments(with, c);
+  EXPECT_NEAR(b.f_B_n.x() - a.f_B_n.x(), 50000.0 - a.thrust_n, 1e-6);
+  EXPECT_EQ(a.f_B_n.z(), b.f_B_n.z());
+}
+
+}  // namespace
+}  // namespace spacs::plant

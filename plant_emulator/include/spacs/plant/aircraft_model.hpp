@@ -117,7 +117,18 @@ struct FlightCondition {
   double alpha_dot_radps = 0.0;  // used by models with an alpha-dot term (su30mka's Cm3)
   double altitude_m = 0.0;
   double power_pct = 0.0;  // engine power state; steady_power_pct(throttle) for a settled engine
+  // Total thrust (N, along +x body) to use instead of the engine model's thrust of power_pct.
+  std::optional<double> thrust_n;
+
+  // The condition of an air-relative velocity in B (m/s): airspeed, alpha, beta.
+  static FlightCondition from_air_velocity(const Eigen::Vector3d& v_air_B_mps, const Eigen::Vector3d& w_air_B_radps,
+                                           double altitude_m, double power_pct) noexcept;
 };
+
+// d(f_B, m_B)/d(surface deflection): rows Fx, Fy, Fz (N/rad), L, M, N (N m/rad);
+// columns in Surface order; last column d/d(throttle) through the engine's
+// steady power (N and N m per unit throttle, at fc's condition).
+using ControlJacobian = Eigen::Matrix<double, 6, kSurfaceCount + 1>;
 
 struct ForcesMoments {
   Eigen::Vector3d f_B_n = Eigen::Vector3d::Zero();   // aerodynamic + propulsive force at the c.g., in B (no gravity)
@@ -185,6 +196,13 @@ class AircraftModel {
   ForcesMoments forces_moments(const FlightCondition& fc, const Controls& controls) const noexcept;
   void forces_moments(const FlightCondition& fc, const Controls& controls, ForcesMoments& out) const noexcept;
 
+  // The control-effectiveness matrix at a condition, by central differences
+  // of forces_moments() over each control (+-step_rad, +-0.01 throttle): exact
+  // for a model affine in its controls (the su30mka), the cell's slope for
+  // the F-16's tables. Allocation-free.
+  ControlJacobian control_jacobian(const FlightCondition& fc, const Controls& controls,
+                                   double step_rad = 1.0e-3) const noexcept;
+
   // The full state derivative (steps 1-7 above). `outputs` may be null.
   void derivative(const AircraftState& x, const Controls& controls, const Environment& env,
                   AircraftStateDerivative& dx, DerivativeOutputs* outputs = nullptr) const noexcept;
@@ -222,7 +240,7 @@ class AircraftModel {
   void compute_air_data(const RigidBodyState& body, const Eigen::Matrix3d& R_NB, const Environment& env,
                         AirData& air) const noexcept;
   void evaluate_loads(const AirData& air, double altitude_m, double power_pct, const Controls& controls,
-                      ForcesMoments& out) const noexcept;
+                      ForcesMoments& out, std::optional<double> thrust_override_n) const noexcept;
 
   std::string name_;
   std::string title_;
