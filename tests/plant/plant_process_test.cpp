@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -229,6 +230,8 @@ TEST_F(PlantProcessTest, ALostHostEndsThePlantWithExitCode3) {
   EXPECT_EQ(wait_exit(p, std::chrono::seconds(10)), 3);
   EXPECT_THAT(slurp(p.err), HasSubstr("host lost"));
   EXPECT_THAT(slurp(p.err), HasSubstr("FSUIPC_ERR_"));
+  // A killed daemon leaves its segment behind (that is the point of the test): remove it.
+  shm_unlink(("/spacs-" + instance_).c_str());
 }
 
 TEST_F(PlantProcessTest, ASignalStopsThePlantCleanly) {
