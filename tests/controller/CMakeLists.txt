@@ -17,3 +17,20 @@ spacs_add_gtest(controller_unit_test
   TIMEOUT 300)
 target_include_directories(controller_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(controller_unit_test PRIVATE SPACS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+spacs_add_gtest(controller_closedloop_test
+  SOURCES closed_loop_test.cpp
+  LIBS spacs::controller spacs::plant_sim nlohmann_json::nlohmann_json
+  LABELS closedloop TIMEOUT 600)
+target_include_directories(controller_closedloop_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(controller_closedloop_test PRIVATE SPACS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+spacs_add_gtest(controller_three_process_test
+  SOURCES three_process_test.cpp
+  LIBS spacs::bridge nlohmann_json::nlohmann_json
+  LABELS closedloop TIMEOUT 300)
+add_dependencies(controller_three_process_test spacs-bridge spacs-plant spacs-controller)
+target_compile_definitions(controller_three_process_test PRIVATE
+  SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>"
+  SPACS_PLANT_EXE="$<TARGET_FILE:spacs-plant>"
+  SPACS_CONTROLLER_EXE="$<TARGET_FILE:spacs-controller>")
