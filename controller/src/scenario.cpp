@@ -43,7 +43,7 @@ class Reader {
   void allow(std::initializer_list<const char*> keys) const {
     std::set<std::string> ok(keys.begin(), keys.end());
     for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (!ok.count(it.key()) && it.key().rfind("note", 0) != 0 && it.key() != "comment" && it.key() != "why") {
+      if (!ok.count(it.key()) && it.key().rfind("note", 0) != 0 && it.key() != "comment" && it.key() != "description" && it.key() != "why") {
         std::string list;
         for (const auto& k : ok) list += (list.empty() ? "" : ", ") + k;
         fail(it.key(), "unknown key (expected one of: " + list + ")");
