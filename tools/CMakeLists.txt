@@ -1,18 +1,36 @@
 # tools/: the `spacs` command-line program behind tools/spacs.
+# What the spacs program and the benchmarks share.
+add_library(spacs_tools_support STATIC cli/child_process.cpp cli/in_process_run.cpp)
+target_include_directories(spacs_tools_support PUBLIC cli)
+target_link_libraries(spacs_tools_support PUBLIC spacs::bridge spacs::plant spacs::plant_sim spacs::controller)
+spacs_target_warnings(spacs_tools_support)
+
 add_executable(spacs
   cli/main.cpp
   cli/offsets_command.cpp
   cli/run_command.cpp
   cli/run_support.cpp
-  cli/child_process.cpp
   cli/log_command.cpp
   cli/log_decoding.cpp
   cli/log_diff_command.cpp
   cli/replay_command.cpp
   cli/watch_command.cpp)
 target_include_directories(spacs PRIVATE cli)
-target_link_libraries(spacs PRIVATE spacs::bridge spacs::plant spacs::plant_sim spacs::controller CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(spacs PRIVATE spacs_tools_support CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog)
 target_compile_definitions(spacs PRIVATE SPACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 spacs_target_warnings(spacs)
 install(TARGETS spacs RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The benchmark suite (tools/spacs bench). Its own program: it replaces
+# operator new to count allocations, which the spacs program must not do.
+add_executable(spacs-bench
+  bench/bench_main.cpp
+  bench/alloc_counter.cpp
+  bench/floor.cpp
+  bench/transports.cpp
+  bench/loops.cpp
+  bench/rt_loop.cpp)
+target_link_libraries(spacs-bench PRIVATE spacs_tools_support CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+spacs_target_warnings(spacs-bench)
+install(TARGETS spacs-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -31,6 +31,7 @@
 
 #include "child_process.hpp"
 #include "commands.hpp"
+#include "in_process_run.hpp"
 #include "run_support.hpp"
 #include "spacs/bridge/client.hpp"
 #include "spacs/bridge/local_transport.hpp"
@@ -203,77 +204,46 @@ int run_processes(Session& s) {
 
 // Plant and controller interleaved in this thread over the `local` transport.
 int run_in_process(Session& s) {
-  auto host = std::make_shared<bridge::LocalHost>();
-  host->start_recording((s.dir / "offsets.sol").string(), s.metadata.dump());
-  auto open = [&](bridge::ClientRole role, const char* name) {
-    bridge::ConnectOptions options;
-    options.role = role;
-    options.application_name = name;
-    auto client = std::make_unique<bridge::FsuipcClient>(bridge::connect_local(host, options));
-    if (client->handshake() != bridge::Status::kOk) throw std::runtime_error("in-process host refused the handshake");
-    return client;
-  };
-  auto plant_client = open(bridge::ClientRole::kSimulator, "spacs-plant");
-  auto controller_client = open(bridge::ClientRole::kClient, "spacs-controller");
-
-  plant::PlantScenario plant_scenario = plant::load_plant_scenario(s.scenario_file);
-  plant_scenario.seed = s.seed;
-  plant::LoadOptions load;
-  load.mass_option = plant_scenario.mass_option;
-  load.mass_kg = plant_scenario.mass_kg;
-  load.xcg = plant_scenario.xcg;
-  const plant::AircraftModel nominal = plant::AircraftModel::load(plant_scenario.aircraft, load);
-  plant::SimulatorOptions sim_options;
-  sim_options.mode = offsets::SimMode::kLockstep;
-  sim_options.truth_log = s.dir / "truth.csv";
-  plant::Simulator sim(nominal, plant_scenario, sim_options, *plant_client);
-
-  control::SessionOptions session_options;
-  session_options.strategy = s.strategy;
-  session_options.seed = s.seed;
-  session_options.lockstep = true;
-  session_options.telemetry_file = s.dir / "telemetry.csv";
-  control::ControllerSession session(s.scenario, session_options, *controller_client);
-
+  InProcessOptions options;
+  options.strategy = s.strategy;
+  options.seed = s.seed;
+  options.recording = s.dir / "offsets.sol";
+  options.recording_metadata = s.metadata.dump();
+  options.truth_log = s.dir / "truth.csv";
+  options.telemetry = s.dir / "telemetry.csv";
+  InProcessRun run(s.scenario_file, options);
   ProgressLine progress(s.scenario.duration_s);
   const auto start = Clock::now();
   int outcome = kPassed;
-  if (sim.start() != plant::StepStatus::kOk) throw std::runtime_error("the simulator could not publish frame 1");
-  while (!session.done()) {
-    if (session.poll() == control::ControllerSession::Result::kFailed) {
-      spdlog::error("controller: {}", session.failure());
+  for (;;) {
+    const InProcessRun::Outcome o = run.step();
+    if (o == InProcessRun::Outcome::kDone) break;
+    if (o != InProcessRun::Outcome::kRunning) {
+      progress.end();
+      spdlog::error("{}", run.failure());
       outcome = kPeerDied;
       break;
     }
-    if (session.done()) break;
-    const plant::StepStatus st = sim.step();
-    if (st == plant::StepStatus::kStopped) break;
-    if (st != plant::StepStatus::kOk) {
-      spdlog::error("plant: {}", bridge::status_name(sim.host_status()));
-      outcome = kPeerDied;
-      break;
-    }
+    const plant::Simulator& sim = run.plant();
     if (s.options.speed > 0) {
       // Pace to `speed` times real time: the log is the same at any speed.
-      const auto due = start + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(sim.time_s() / s.options.speed));
-      std::this_thread::sleep_until(due);
+      std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
+                                                std::chrono::duration<double>(sim.time_s() / s.options.speed)));
     }
     if ((sim.frame() & 127u) == 0) {
       progress.show({sim.time_s(), sim.frame(), -sim.truth().state.body.p_NB_N.z(), sim.truth().air.airspeed_mps,
-                     session.last_output().telemetry.attitude_error_rad.norm()});
+                     run.controller().last_output().telemetry.attitude_error_rad.norm()});
       if (g_interrupt != 0) {
+        progress.end();
+        spdlog::warn("interrupted: the run ends here");
         outcome = kInterrupted;
         break;
       }
     }
   }
   progress.end();
-  sim.stop();
-  const control::MetricsResult metrics = session.finish();
+  const control::MetricsResult metrics = run.finish();
   std::ofstream(s.dir / "metrics.json") << control::metrics_json(metrics) << "\n";
-  const bridge::RecordingStatistics rec = host->stop_recording();
-  spdlog::info("offsets.sol: {} batches, {} gaps", rec.batches, rec.gaps);
   return finish_run(s, outcome);
 }
 
