@@ -80,11 +80,13 @@ TEST(ThreeProcesses, ControllerExitsThreeWhenThePlantDies) {
   const std::string uri = "shm://" + instance;
   const std::string dir = "/tmp/spacs-dead-" + instance;
   std::filesystem::create_directories(dir);
-  const pid_t plant = spawn({SPACS_PLANT_EXE, "--scenario", "herbst-case1", "--fsuipc", uri, "--mode", "lockstep"},
+  // Both in real time (the controller on its own 1 kHz clock), so the kill
+  // lands mid-run; the controller must notice the silence and stop after 1 s.
+  const pid_t plant = spawn({SPACS_PLANT_EXE, "--scenario", "herbst-case1", "--fsuipc", uri, "--mode", "realtime"},
                             dir + "/plant.log");
-  const pid_t ctl = spawn({SPACS_CONTROLLER_EXE, "--scenario", "herbst-case1", "--fsuipc", uri, "--lockstep"},
+  const pid_t ctl = spawn({SPACS_CONTROLLER_EXE, "--scenario", "herbst-case1", "--fsuipc", uri},
                           dir + "/controller.log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ::kill(plant, SIGKILL);
   ::waitpid(plant, nullptr, 0);
   const int rc = wait_exit(ctl, 10);
