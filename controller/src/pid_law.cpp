@@ -43,7 +43,7 @@ void PidLaw::step(const StepInputs& in, StepOutputs& out) noexcept {
       trim_.aileron_rad - s.kp_rad_per_radps * (s.k_phi_per_s * e_phi + s.ki_phi_per_s2 * i_phi_ - p) * sched;
   const double v = std::max(x.airspeed_mps, 1.0);
   const double r_c = g_ * std::sin(x.euler_rad(0)) * std::cos(x.euler_rad(1)) / v;
-  u.rudder_rad = trim_.rudder_rad + (s.k_beta_rad_per_rad * x.beta_rad + s.kr_rad_per_radps * (r - r_c)) * sched;
+  u.rudder_rad = trim_.rudder_rad + (-s.k_beta_rad_per_rad * x.beta_rad + s.kr_rad_per_radps * (r - r_c)) * sched;
   const double v_ref = ref.airspeed_mps > 0.0 ? ref.airspeed_mps : x.airspeed_mps;
   const double e_v = v_ref - x.airspeed_mps;
   i_speed_ = std::clamp(i_speed_ + e_v * dt, -50.0, 50.0);

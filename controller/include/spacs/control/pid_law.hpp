@@ -3,7 +3,7 @@
 // flies the whole envelope of the scenarios:
 //   elevator  d_e = d_e0 - kq (k_theta e_theta + ki_theta int e_theta - q) * qbar0/qbar
 //   aileron   d_a = d_a0 - kp (k_phi e_phi + ki_phi int e_phi - p) * qbar0/qbar
-//   rudder    d_r = d_r0 + (k_beta beta + k_r (r - r_c)) * qbar0/qbar, r_c from the
+//   rudder    d_r = d_r0 + (-k_beta beta + k_r (r - r_c)) * qbar0/qbar, r_c from the
 //             coordinated turn (g sin phi cos theta / V), so the rudder keeps the ball centred
 //   throttle  PI on the airspeed error around the trim throttle
 // Signs follow doc/notation.md: a positive deflection gives a negative moment.
