@@ -34,3 +34,9 @@ target_compile_definitions(controller_three_process_test PRIVATE
   SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>"
   SPACS_PLANT_EXE="$<TARGET_FILE:spacs-plant>"
   SPACS_CONTROLLER_EXE="$<TARGET_FILE:spacs-controller>")
+
+spacs_add_gtest(controller_hot_path_test
+  SOURCES hot_path_test.cpp
+  LIBS spacs::controller spacs::plant_sim)
+target_include_directories(controller_hot_path_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(controller_hot_path_test PRIVATE SPACS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
