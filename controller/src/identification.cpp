@@ -261,14 +261,21 @@ void write_identified_aircraft(const std::filesystem::path& nominal_file, const 
       throw std::runtime_error(nominal_file.string() + ": aero." + t.axis + "." + t.key + " does not exist");
     j["aero"][t.axis][t.key] = t.value;
   }
+  // The nominal file's "replacements" document its departures from the
+  // paper's Table 4, checked by the loader against the values flown; the
+  // identified values supersede them.
+  if (j.contains("replacements")) j["replacements"] = nlohmann::json::array();
   const std::string stem = out_file.stem().string();
   j["name"] = stem;
   j["title"] = j.value("title", std::string()) + " - TLSE-identified aerodynamics";
-  nlohmann::json note = nlohmann::json::object();
-  note["identified_by"] = "spacs-identify (controller/src/identification.cpp)";
-  note["provenance"] = provenance;
-  note["messages"] = r.messages;
-  j["identification"] = note;
+  // The aircraft loader checks its top-level keys, so the provenance goes
+  // into source.notes, which are free text.
+  if (!j.contains("source") || !j["source"].is_object()) j["source"] = nlohmann::json::object();
+  if (!j["source"].contains("notes") || !j["source"]["notes"].is_array()) j["source"]["notes"] = nlohmann::json::array();
+  std::string msg = "Aerodynamic coefficients identified by spacs-identify (TLSE/RLS, controller/src/identification.cpp) from " +
+                    provenance + ":";
+  for (const std::string& m : r.messages) msg += " " + m + ";";
+  j["source"]["notes"].push_back(msg);
   std::ofstream out(out_file);
   out << j.dump(1) << "\n";
   if (!out) throw std::runtime_error(out_file.string() + ": cannot write the identified aircraft file");

@@ -270,7 +270,7 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
   last_dt_s_ = dt;
   last_frame_ = frame;
   last_frame_time_s_ = state_.time_s;
-  reference_->evaluate(state_.time_s - (metrics_ ? 0.0 : 0.0), state_, ref_);
+  reference_->evaluate(state_.time_s, state_, ref_);
   StepInputs in{&state_, &ref_, dt};
   strategy_->step(in, out_);
   if (!scenario_.excitation.empty()) {

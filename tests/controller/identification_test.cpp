@@ -6,6 +6,7 @@
 
 #include "spacs/control/identification.hpp"
 #include "spacs/plant/scenario.hpp"
+#include "support/closed_loop.hpp"
 #include "support/model_in_loop.hpp"
 
 namespace spacs::control {
@@ -107,6 +108,39 @@ TEST(Identification, RecoversTheFlownAircraftFromTheExcitationFlight) {
     ++checked;
   }
   EXPECT_GE(checked, 30);
+}
+
+// The tool's path end to end: the identify scenario flown against the real
+// plant, its telemetry CSV read back, TLSE, an aircraft file written, and that
+// file loaded as a design model.
+TEST(Identification, FromTheTelemetryOfARecordedFlightToADesignModelFile) {
+  const auto dir = std::filesystem::temp_directory_path() / ("spacs-ident-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto csv = dir / "identify.csv";
+  const std::string file = std::string(SPACS_TEST_SOURCE_DIR) + "/controller/scenarios/identify.json";
+  const auto run = testing::fly_closed_loop(file, "", csv);
+  ASSERT_FALSE(run.failed) << run.failure;
+  const DesignModel nominal = DesignModel::load("su30mka", 24900.0);
+  const auto samples = read_telemetry_samples(csv);
+  ASSERT_GT(samples.size(), 30000u);
+  const IdentificationResult r = identify(samples, nominal, IdentificationMethod::kTlse, 25.0 * M_PI / 180.0);
+  ASSERT_TRUE(r.ok);
+  const auto out = dir / "su30mka-identified.json";
+  write_identified_aircraft(nominal.model().source_file(), r, out, "test flight");
+  const DesignModel identified = DesignModel::load(out.string(), 24900.0);
+  EXPECT_EQ(identified.model().name(), "su30mka-identified");
+  // The flown aircraft: nominal x the plant's draw for the scenario's seed.
+  const plant::PlantScenario ps = plant::load_plant_scenario(file);
+  const plant::Dispersion disp = plant::draw_dispersion(ps.uncertainty, ps.seed);
+  const char* axes[6] = {"cx", "cy", "cz", "cl", "cm", "cn"};
+  for (const IdentifiedTerm& t : r.terms) {
+    if (std::abs(t.nominal) < 1e-3 || t.key == "alpha_dot") continue;
+    int ax = 0;
+    while (t.axis != axes[ax]) ++ax;
+    // Telemetry carries 4-6 significant digits: 5 % of the coefficient.
+    EXPECT_NEAR(t.value, t.nominal * disp.aero[static_cast<std::size_t>(ax)], 0.05 * std::abs(t.nominal)) << t.axis << "." << t.key;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
