@@ -43,8 +43,8 @@ endif()
 # --- third-party packages (Debian's, found through find_package) -------------
 find_package(Threads REQUIRED)
 if(WIN32)
-  # The Windows cross-build (preset mingw) needs only the header-only parts.
-  find_package(Boost 1.74 REQUIRED)
+  # The Windows cross-build (preset mingw): header-only libraries from Debian's headers.
+  include(SpacsWindowsDeps)
 else()
   find_package(Boost 1.74 REQUIRED)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -71,6 +71,9 @@ endif()
 if(SPACS_BUILD_TESTS AND NOT WIN32)
   enable_testing()
   add_subdirectory(tests)
+elseif(WIN32)
+  # The Windows test programs; tests/win32/run_wine_tests.sh runs them under Wine.
+  add_subdirectory(tests/win32)
 endif()
 
 include(SpacsInstall)

@@ -17,9 +17,11 @@ add_library(spacs_bridge
   src/sha256.cpp
   src/tcp_protocol.cpp
   src/tcp_socket.cpp
-  src/tcp_transport.cpp)
+  src/tcp_transport.cpp
+  src/win32_transport.cpp)
+target_sources(spacs_bridge PRIVATE src/tcp_server.cpp)
 if(NOT WIN32)
-  target_sources(spacs_bridge PRIVATE src/shm_segment.cpp src/shm_transport.cpp src/tcp_server.cpp)
+  target_sources(spacs_bridge PRIVATE src/shm_segment.cpp src/shm_transport.cpp)
 endif()
 add_library(spacs::bridge ALIAS spacs_bridge)
 set_target_properties(spacs_bridge PROPERTIES EXPORT_NAME bridge OUTPUT_NAME spacs_bridge)
@@ -29,6 +31,9 @@ target_include_directories(spacs_bridge PUBLIC
 # Boost stays a build-time dependency: no public header includes it.
 target_link_libraries(spacs_bridge PUBLIC spacs::offsets Threads::Threads
                       PRIVATE $<BUILD_INTERFACE:Boost::headers>)
+if(WIN32)
+  target_link_libraries(spacs_bridge PUBLIC ws2_32 mswsock)
+endif()
 spacs_target_warnings(spacs_bridge)
 
 # The C API: FSUIPC_User.h with the SDK's names, reachable as #include "FSUIPC_User.h".
@@ -41,7 +46,12 @@ target_include_directories(spacs_fsuipc PUBLIC
 target_link_libraries(spacs_fsuipc PRIVATE spacs::bridge)
 spacs_target_warnings(spacs_fsuipc)
 
-if(NOT WIN32)
+if(WIN32)
+  add_executable(spacs-winhost winhost/main.cpp)
+  target_link_libraries(spacs-winhost PRIVATE spacs::bridge spdlog::spdlog CLI11::CLI11 Boost::headers)
+  spacs_target_warnings(spacs-winhost)
+  install(TARGETS spacs-winhost RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+else()
   add_executable(spacs-bridge daemon/main.cpp daemon/bridge_daemon.cpp)
   target_link_libraries(spacs-bridge PRIVATE spacs::bridge spdlog::spdlog CLI11::CLI11 Boost::headers
                       nlohmann_json::nlohmann_json)

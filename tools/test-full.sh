@@ -3,6 +3,7 @@
 # tier. Each stage prints its own duration; README.md keeps the figures.
 #   1. AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan), fast-tier tests
 #   2. ThreadSanitizer build (preset tsan), concurrency and integration tests
+#   3. Windows cross-build (preset mingw) and its tests under Wine
 # usage: test-full.sh BUILD_DIR
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -21,3 +22,6 @@ stage "asan tests" ctest --preset asan -j "$jobs"
 stage "tsan build" cmake --preset tsan >/dev/null
 stage "tsan build" cmake --build --preset tsan -j "$jobs"
 stage "tsan tests" ctest --preset tsan
+stage "mingw build" cmake --preset mingw >/dev/null
+stage "mingw build" cmake --build --preset mingw -j "$jobs"
+stage "wine tests" tests/win32/run_wine_tests.sh build/mingw/bin "$1/bin"

@@ -4,18 +4,27 @@
 
 #include "spacs/bridge/local_transport.hpp"
 #include "spacs/bridge/replay_transport.hpp"
+#if !defined(_WIN32)
 #include "spacs/bridge/shm_transport.hpp"
+#endif
 #include "spacs/bridge/tcp_transport.hpp"
+#include "spacs/bridge/win32_transport.hpp"
 
 namespace spacs::bridge {
 
 std::string default_uri() {
   const char* env = std::getenv("SPACS_FSUIPC");
+#if defined(_WIN32)
+  // On Windows the host is FSUIPC itself (or spacs-winhost, or WideClient).
+  return env != nullptr && *env != '\0' ? std::string(env) : std::string("win32");
+#else
   return env != nullptr && *env != '\0' ? std::string(env) : std::string("shm://default");
+#endif
 }
 
 OpenResult open_connection(std::string_view uri, const ConnectOptions& options) {
   OpenResult result;
+#if !defined(_WIN32)
   if (uri.starts_with("shm://")) {
     std::string_view rest = uri.substr(6);
     bool serviced = false;
@@ -32,6 +41,7 @@ OpenResult open_connection(std::string_view uri, const ConnectOptions& options) 
     }
     return open_shm(rest.empty() ? "default" : rest, serviced, options);
   }
+#endif
   if (uri == "local" || uri.starts_with("local://")) {
     const std::string name = uri == "local" ? "default" : std::string(uri.substr(8));
     result.connection = connect_local(LocalHost::named(name), options, std::string(uri));
@@ -49,13 +59,10 @@ OpenResult open_connection(std::string_view uri, const ConnectOptions& options) 
     return result;
   }
   if (uri.starts_with("tcp://")) return open_tcp(uri.substr(6), options);
+  if (uri == "win32") return open_win32(options);
   result.status = Status::kNoFs;
-  if (uri == "win32") {
-    result.message = "transport '" + std::string(uri) + "' is not built into this spacs yet";
-  } else {
-    result.message = "unknown FSUIPC URI '" + std::string(uri) +
-                     "' (use shm://NAME, shm://NAME?serviced, local, replay:FILE, tcp://HOST:PORT or win32)";
-  }
+  result.message = "unknown FSUIPC URI '" + std::string(uri) +
+                   "' (use shm://NAME, shm://NAME?serviced, local, replay:FILE, tcp://HOST:PORT or win32)";
   return result;
 }
 

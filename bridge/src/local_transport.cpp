@@ -1,6 +1,11 @@
 #include "spacs/bridge/local_transport.hpp"
 
+#if defined(_WIN32)
+#include <process.h>
+#define getpid _getpid
+#else
 #include <unistd.h>
+#endif
 
 #include <map>
 #include <stdexcept>

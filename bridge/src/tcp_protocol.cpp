@@ -62,9 +62,12 @@ Sha256Digest auth_mac(std::span<const std::byte> key, std::span<const std::byte>
 std::vector<std::byte> load_key_file(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw std::runtime_error("cannot read key file " + path);
+#if !defined(_WIN32)
+  // Windows has no such mode bits; there the file's ACL is the user's business.
   if ((st.st_mode & 077) != 0) {
     throw std::runtime_error("key file " + path + " is readable by other users; chmod 600 it");
   }
+#endif
   std::ifstream in(path, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(in)), {});
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' ')) text.pop_back();

@@ -16,6 +16,12 @@
 namespace spacs::bridge {
 namespace {
 
+#if defined(_WIN32)
+constexpr int kShutdownBoth = SD_BOTH;
+#else
+constexpr int kShutdownBoth = SHUT_RDWR;
+#endif
+
 namespace asio = boost::asio;
 using internal::IoResult;
 using offsets::load_le;
@@ -84,12 +90,12 @@ void TcpServer::stop() {
   if (impl_->stopping.exchange(true)) return;
   boost::system::error_code ignored;
   // Closing the acceptor from here ends the blocking accept.
-  ::shutdown(impl_->acceptor.native_handle(), SHUT_RDWR);
+  ::shutdown(impl_->acceptor.native_handle(), kShutdownBoth);
   impl_->acceptor.close(ignored);
   if (impl_->accept_thread.joinable()) impl_->accept_thread.join();
   std::lock_guard lock(impl_->mutex);
   for (Impl::Session& s : impl_->sessions) {
-    ::shutdown(s.socket->native_handle(), SHUT_RDWR);
+    ::shutdown(s.socket->native_handle(), kShutdownBoth);
   }
   for (Impl::Session& s : impl_->sessions) {
     if (s.thread.joinable()) s.thread.join();

@@ -77,7 +77,8 @@ struct OpenResult {
 // handshake; FsuipcClient::open does.
 OpenResult open_connection(std::string_view uri, const ConnectOptions& options = {});
 
-// The URI chosen by the environment: SPACS_FSUIPC, else "shm://default".
+// The URI chosen by the environment: SPACS_FSUIPC, else "shm://default"
+// ("win32" on Windows).
 std::string default_uri();
 
 }  // namespace spacs::bridge
