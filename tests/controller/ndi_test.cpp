@@ -10,6 +10,7 @@
 
 #include "spacs/control/ndi.hpp"
 #include "spacs/control/asymmetric_ndi.hpp"
+#include "spacs/control/symmetric_ndi.hpp"
 #include "spacs/plant/rigid_body.hpp"
 
 namespace spacs::control {
@@ -141,6 +142,45 @@ TEST_F(NdiTest, AllocationMeetsAFeasibleTargetAndRespectsLimits) {
 TEST(EulerKinematics, InverseOfTheRateMatrix) {
   const Eigen::Vector3d e(0.4, -0.3, 1.2);
   EXPECT_NEAR((euler_rate_matrix(e) * euler_rate_matrix_inverse(e) - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace spacs::control
+
+namespace spacs::control {
+namespace {
+
+// C0 (eqs. 18-19 and the bank rule): with the virtual target ahead, to the
+// right and above, the guidance raises theta_d, turns psi_d right and banks right.
+TEST_F(NdiTest, PathGuidanceTurnsAndClimbsTowardTheVirtualTarget) {
+  SymmetricNdiSettings s = SymmetricNdiSettings::defaults(*model_);
+  s.adaptive = false;
+  SymmetricNdi law(*model_, s);
+  SensedState x = condition(150.0, 5.0, 0.0, {0.0, 0.0, 0.0}, 3000.0);
+  x.euler_rad = Eigen::Vector3d(0.0, 5.0 * M_PI / 180.0, 0.0);  // level flight path, heading north
+  x.v_NB_B = x.v_air_B;
+  Command trim;
+  trim.throttle = 0.5;
+  law.reset(x, trim);
+  Reference ref;
+  ref.has_path = true;
+  ref.p_ahead_N_m = Eigen::Vector3d(1000.0, 300.0, -200.0);  // ahead, right, above
+  ref.airspeed_mps = 150.0;
+  StepOutputs out;
+  for (int k = 0; k < 500; ++k) {
+    x.time_s = k * 0.001;
+    StepInputs in{&x, &ref, 0.001};
+    law.step(in, out);
+  }
+  EXPECT_GT(out.telemetry.attitude_ref_rad(1), x.euler_rad(1));  // climb
+  EXPECT_GT(out.telemetry.attitude_ref_rad(2), 0.0);             // turn right
+  EXPECT_GT(out.telemetry.attitude_ref_rad(0), 0.0);             // bank right (bank rule)
+  // The bank rule: phi_d -> atan(psi_d-dot V / g), with psi_d-dot = K_psi (chi_d - chi),
+  // through the first-order bank filter (bank_filter_s) for 500 steps.
+  const double psi_rate = s.guidance.k_psi_per_s * std::atan2(300.0, 1000.0);
+  const double rule = std::atan(psi_rate * 150.0 / model_->gravity_mps2());
+  const double a = 0.001 / (s.guidance.bank_filter_s + 0.001);
+  EXPECT_NEAR(out.telemetry.attitude_ref_rad(0), rule * (1.0 - std::pow(1.0 - a, 500)), 1e-9);
 }
 
 }  // namespace
