@@ -69,6 +69,10 @@ int main(int argc, char** argv) {
   options.telemetry_file = telemetry_file;
   options.telemetry_every = telemetry_every;
   options.realtime_period_s = period_ms * 1e-3;
+  options.log = [](int level, const char* message) {
+    if (level > 0) spdlog::warn("{}", message);
+    else spdlog::info("{}", message);
+  };
 
   bridge::ConnectOptions co;
   co.application_name = "spacs-controller";

@@ -6,8 +6,6 @@
 #include <numbers>
 #include <stdexcept>
 
-#include <spdlog/spdlog.h>
-
 #include "spacs/bridge/handoff.hpp"
 #include "spacs/control/excitation.hpp"
 #include "spacs/offsets/well_known.hpp"
@@ -140,9 +138,19 @@ ControllerSession::ControllerSession(const ControllerScenario& scenario, const S
         "rdot_degps2,ax_mps2,ay_mps2,az_mps2,density_kgpm3,mach\n",
         telemetry_);
   }
-  spdlog::info("controller: scenario {} ({}), strategy {}, design model {} at {:.0f} kg, {}", scenario_.name,
-               scenario_.file.string(), strategy_name_, design_->model().name(), design_->mass_kg(),
-               options_.lockstep ? "lockstep" : "realtime");
+  const std::string setup = "controller: scenario " + scenario_.name + " (" + scenario_.file.string() + "), strategy " +
+                            strategy_name_ + ", design model " + design_->model().name() + " at " +
+                            std::to_string(static_cast<long>(std::lround(design_->mass_kg()))) + " kg, " +
+                            (options_.lockstep ? "lockstep" : "realtime");
+  report(0, setup.c_str());
+}
+
+void ControllerSession::report(int level, const char* message) noexcept {
+  if (options_.log) {
+    options_.log(level, message);
+  } else {
+    std::fprintf(stderr, "[spacs-controller] [%s] %s\n", level > 0 ? "warning" : "info", message);
+  }
 }
 
 ControllerSession::~ControllerSession() {
@@ -230,8 +238,12 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
       if (!holding_) {
         holding_ = true;
         held_ = out_.command;
-        spdlog::warn("controller: no new frame for {} frame periods (last frame {} at t={:.3f} s): holding the "
-                     "last commands", options_.stale_frames, last_frame_, last_frame_time_s_);
+        char msg[192];
+        std::snprintf(msg, sizeof msg,
+                      "controller: no new frame for %d frame periods (last frame %u at t=%.3f s): holding the last "
+                      "commands",
+                      options_.stale_frames, last_frame_, last_frame_time_s_);
+        report(1, msg);
       }
       if (!write_commands(last_frame_)) return Result::kFailed;
       return Result::kHolding;
@@ -241,7 +253,10 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
   ticks_without_frame_ = 0;
   if (holding_) {
     holding_ = false;
-    spdlog::info("controller: frames are back (frame {}): control resumes", static_cast<std::uint32_t>(raw_.frame));
+    char msg[96];
+    std::snprintf(msg, sizeof msg, "controller: frames are back (frame %u): control resumes",
+                  static_cast<std::uint32_t>(raw_.frame));
+    report(0, msg);
   }
   const std::uint32_t frame = static_cast<std::uint32_t>(raw_.frame);
   if (!started_) {

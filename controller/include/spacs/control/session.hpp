@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -48,6 +49,10 @@ struct SessionOptions {
   int stale_frames = 20;                 // hold after this many frame periods without a frame
   double dead_after_s = 1.0;             // fail after this long without frames
   double realtime_period_s = 0.001;      // the realtime loop's period
+  // Where the session reports set-up and state changes (entering and leaving
+  // the failsafe hold), never per step. Level 0 info, 1 warning. Default: stderr.
+  // (The library links no logging framework; spacs-controller routes this to spdlog.)
+  std::function<void(int level, const char* message)> log;
 };
 
 // Raw values of the state offsets as the catalog decodes them (SI).
@@ -107,6 +112,7 @@ class ControllerSession {
   void write_telemetry() noexcept;
   void fail(const char* what) noexcept;
   void fail_status(const char* what, bridge::Status s) noexcept;
+  void report(int level, const char* message) noexcept;
 
   ControllerScenario scenario_;
   SessionOptions options_;
