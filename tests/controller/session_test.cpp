@@ -116,6 +116,28 @@ TEST(ControllerSession, RealtimeFailsafeHoldsThenStopsNamingTheCause) {
   EXPECT_TRUE(session.finish().diverged);
 }
 
+TEST(ControllerSession, LockstepWatchdogStopsAfterOneSecondWithoutFrames) {
+  const std::string uri = testing::unique_local_uri("watchdog");
+  ScriptedPlant plant(uri);
+  auto ctl = controller_client(uri);
+  const ControllerScenario sc = load_scenario(std::string("herbst-case1"));
+  SessionOptions opt;
+  opt.lockstep = true;
+  ControllerSession session(sc, opt, *ctl);
+  plant.publish(1, 0.0);
+  ASSERT_EQ(session.wait_for_frame(std::chrono::milliseconds(100)), ControllerSession::Result::kStepped);
+  // The plant says nothing more: the wall-clock watchdog (the one wall-clock
+  // decision of lockstep) ends the session after dead_after_s = 1 s.
+  const auto t0 = std::chrono::steady_clock::now();
+  ControllerSession::Result r = ControllerSession::Result::kIdle;
+  while (r == ControllerSession::Result::kIdle) r = session.wait_for_frame(std::chrono::milliseconds(100));
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r, ControllerSession::Result::kFailed);
+  EXPECT_GE(waited, 0.9);
+  EXPECT_LT(waited, 1.5);
+  EXPECT_NE(session.failure().find("plant stopped publishing frames (last frame 1 at t=0.000 s)"), std::string::npos);
+}
+
 TEST(ControllerSession, SameSeedGivesBitIdenticalCommands) {
   auto run = [](std::vector<double>& out) {
     const std::string uri = testing::unique_local_uri("determinism");

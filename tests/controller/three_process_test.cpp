@@ -96,6 +96,28 @@ TEST(ThreeProcesses, ControllerExitsThreeWhenThePlantDies) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(ThreeProcesses, ControllerExitsThreeWhenTheBridgeStops) {
+  const std::string instance = spacs::testing::unique_instance("ctlnobridge");
+  auto bridge = std::make_unique<spacs::testing::DaemonProcess>(instance);
+  const std::string uri = "shm://" + instance;
+  const std::string dir = "/tmp/spacs-nobridge-" + instance;
+  std::filesystem::create_directories(dir);
+  const pid_t plant = spawn({SPACS_PLANT_EXE, "--scenario", "herbst-case1", "--fsuipc", uri, "--mode", "realtime"},
+                            dir + "/plant.log");
+  const pid_t ctl = spawn({SPACS_CONTROLLER_EXE, "--scenario", "herbst-case1", "--fsuipc", uri},
+                          dir + "/controller.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  bridge->signal(SIGTERM);  // an orderly stop: clients see FSUIPC_ERR_SENDMSG
+  bridge->wait();
+  const int rc = wait_exit(ctl, 10);
+  wait_exit(plant, 10);
+  const std::string log = slurp(dir + "/controller.log");
+  EXPECT_EQ(rc, 3) << log;
+  EXPECT_TRUE(log.find("bridge lost") != std::string::npos || log.find("plant stopped publishing") != std::string::npos)
+      << log;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ThreeProcesses, BadScenarioIsExitTwo) {
   const pid_t ctl = spawn({SPACS_CONTROLLER_EXE, "--scenario", "no-such-scenario", "--fsuipc", "local"},
                           "/tmp/spacs-ctl-bad.log");
