@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   app.add_option("--telemetry", telemetry_file, "write a per-step CSV of state, references, commands and errors");
   app.add_option("--telemetry-every", telemetry_every, "write every Nth step to the telemetry CSV")->check(CLI::PositiveNumber);
   app.add_option("--period-ms", period_ms, "realtime loop period (ms)")->check(CLI::PositiveNumber);
+  double start_timeout_s = 10.0;
+  app.add_option("--start-timeout-s", start_timeout_s, "how long to wait for the plant's first frame")
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
   options.telemetry_file = telemetry_file;
   options.telemetry_every = telemetry_every;
   options.realtime_period_s = period_ms * 1e-3;
+  options.start_timeout_s = start_timeout_s;
   options.log = [](int level, const char* message) {
     if (level > 0) spdlog::warn("{}", message);
     else spdlog::info("{}", message);

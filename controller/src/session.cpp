@@ -227,7 +227,13 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
     // Realtime: no new frame this tick.
     ++ticks_without_frame_;
     const double silent_s = static_cast<double>(ticks_without_frame_) * options_.realtime_period_s;
-    if (silent_s >= options_.dead_after_s) {
+    if (!started_ && silent_s >= options_.start_timeout_s) {
+      std::snprintf(failure_buf_, sizeof failure_buf_, "no frame from the plant within %.1f s of the start",
+                    options_.start_timeout_s);
+      fail(failure_buf_);
+      return Result::kFailed;
+    }
+    if (started_ && silent_s >= options_.dead_after_s) {
       std::snprintf(failure_buf_, sizeof failure_buf_, "plant stopped publishing frames (last frame %u at t=%.3f s)",
                     last_frame_, last_frame_time_s_);
       fail(failure_buf_);
@@ -325,7 +331,13 @@ ControllerSession::Result ControllerSession::wait_for_frame(std::chrono::nanosec
   if (s == Status::kTimeout) {
     // The watchdog is the one wall-clock decision: a plant that is dead.
     const double silent_s = static_cast<double>(bridge::monotonic_ns() - last_frame_wall_ns_) * 1e-9;
-    if (silent_s >= options_.dead_after_s) {
+    if (!started_ && silent_s >= options_.start_timeout_s) {
+      std::snprintf(failure_buf_, sizeof failure_buf_, "no frame from the plant within %.1f s of the start",
+                    options_.start_timeout_s);
+      fail(failure_buf_);
+      return Result::kFailed;
+    }
+    if (started_ && silent_s >= options_.dead_after_s) {
       std::snprintf(failure_buf_, sizeof failure_buf_, "plant stopped publishing frames (last frame %u at t=%.3f s)",
                     last_frame_, last_frame_time_s_);
       fail(failure_buf_);

@@ -138,6 +138,30 @@ TEST(ControllerSession, LockstepWatchdogStopsAfterOneSecondWithoutFrames) {
   EXPECT_NE(session.failure().find("plant stopped publishing frames (last frame 1 at t=0.000 s)"), std::string::npos);
 }
 
+TEST(ControllerSession, WaitsLongerForTheFirstFrameThanForTheNext) {
+  const std::string uri = testing::unique_local_uri("startup");
+  ScriptedPlant plant(uri);
+  auto ctl = controller_client(uri);
+  const ControllerScenario sc = load_scenario(std::string("herbst-case1"));
+  SessionOptions opt;
+  opt.lockstep = false;
+  opt.start_timeout_s = 3.0;
+  ControllerSession session(sc, opt, *ctl);
+  // 2 s of ticks before the plant's first frame (it trims, it starts): no failure.
+  for (int k = 0; k < 2000; ++k) ASSERT_EQ(session.tick(), ControllerSession::Result::kIdle) << k;
+  plant.publish(1, 0.0);
+  EXPECT_EQ(session.tick(), ControllerSession::Result::kStepped);
+  // A plant that never publishes: the start timeout ends the session.
+  auto ctl2 = controller_client(testing::unique_local_uri("silent"));
+  ControllerSession never(sc, opt, *ctl2);
+  ControllerSession::Result r = ControllerSession::Result::kIdle;
+  int k = 0;
+  for (; k < 5000 && r == ControllerSession::Result::kIdle; ++k) r = never.tick();
+  EXPECT_EQ(r, ControllerSession::Result::kFailed);
+  EXPECT_EQ(k, 3000);
+  EXPECT_NE(never.failure().find("no frame from the plant within 3.0 s"), std::string::npos) << never.failure();
+}
+
 TEST(ControllerSession, SameSeedGivesBitIdenticalCommands) {
   auto run = [](std::vector<double>& out) {
     const std::string uri = testing::unique_local_uri("determinism");

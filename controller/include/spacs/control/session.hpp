@@ -48,6 +48,7 @@ struct SessionOptions {
   int telemetry_every = 1;               // write every Nth step
   int stale_frames = 20;                 // hold after this many frame periods without a frame
   double dead_after_s = 1.0;             // fail after this long without frames
+  double start_timeout_s = 10.0;         // before the first frame: the plant trims and starts
   double realtime_period_s = 0.001;      // the realtime loop's period
   // Where the session reports set-up and state changes (entering and leaving
   // the failsafe hold), never per step. Level 0 info, 1 warning. Default: stderr.
