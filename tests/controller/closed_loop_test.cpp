@@ -40,7 +40,7 @@ TEST_P(ScenarioBounds, MeetsItsBoundsInLockstep) {
 
 INSTANTIATE_TEST_SUITE_P(Controller, ScenarioBounds,
                          ::testing::Values("herbst-case1", "herbst-case2", "pull-up", "cobra", "spin-pursuit",
-                                           "herbst-pursuit", "identify", "herbst-case1-turb", "herbst-case2-turb",
+                                           "herbst-pursuit", "identify", "herbst-switching", "herbst-case1-turb", "herbst-case2-turb",
                                            "pull-up-turb", "cobra-turb", "spin-pursuit-turb", "herbst-pursuit-turb"),
                          [](const auto& param_info) {
                            std::string n = param_info.param;
