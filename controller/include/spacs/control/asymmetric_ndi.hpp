@@ -47,9 +47,11 @@ struct AsymmetricNdiSettings {
   YawMode yaw_mode = YawMode::kHeading;
   double k_beta_per_s = 4.0;
   // Row weights: speed, lateral velocity, normal velocity, p, q, r.
-  Eigen::Matrix<double, 6, 1> row_weights = (Eigen::Matrix<double, 6, 1>() << 1.0, 1.0, 0.0, 100.0, 100.0, 100.0).finished();
+  // The speed row is the throttle's (weight 0.01), the lateral-velocity row a weak
+  // sideslip aid, the normal row free; the rotational rows dominate.
+  Eigen::Matrix<double, 6, 1> row_weights = (Eigen::Matrix<double, 6, 1>() << 0.01, 0.1, 0.0, 100.0, 100.0, 100.0).finished();
   double damping = 1.0e-4;            // lambda
-  double symmetry_weight = 1.0;       // rho
+  double symmetry_weight = 1000.0;    // rho: flaperons and differential tail only when they buy something
   RbfSettings attitude_nn;            // inputs alpha, beta, phi, theta (gradient law)
   RbfSettings residual_basis;         // inputs alpha (RLS regressor); gamma/sigma unused
   double rls_forgetting = 0.999;
