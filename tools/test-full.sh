@@ -4,6 +4,7 @@
 #   1. AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan), fast-tier tests
 #   2. ThreadSanitizer build (preset tsan), concurrency and integration tests
 #   3. Windows cross-build (preset mingw) and its tests under Wine
+#   4. libFuzzer targets (preset fuzz), 30 s each on their seed corpora
 # usage: test-full.sh BUILD_DIR
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -25,3 +26,6 @@ stage "tsan tests" ctest --preset tsan
 stage "mingw build" cmake --preset mingw >/dev/null
 stage "mingw build" cmake --build --preset mingw -j "$jobs"
 stage "wine tests" tests/win32/run_wine_tests.sh build/mingw/bin "$1/bin"
+stage "fuzz build" cmake --preset fuzz >/dev/null
+stage "fuzz build" cmake --build --preset fuzz -j "$jobs"
+stage "fuzz smoke" tests/fuzz/run_fuzz.sh build/fuzz "${SPACS_FUZZ_SECONDS:-30}"

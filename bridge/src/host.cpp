@@ -101,6 +101,9 @@ void apply_write(OffsetSpace& space, std::uint32_t offset, const std::byte* src,
   }
   if (role == ClientRole::kClient && offset <= kAxisDisconnect && end > kAxisDisconnect) {
     out.axis_disconnect_written = true;
+    // The host's own bookkeeping is part of the batch too: journal it, or a
+    // rolled-back batch would leave a refresh counted (found by fuzz_host_batch).
+    if (journal != nullptr) journal_append(*journal, space, kAxisDisconnectWrites, 2);
     std::byte* counter = space.at(kAxisDisconnectWrites);
     store_le<std::uint16_t>(counter, static_cast<std::uint16_t>(load_le<std::uint16_t>(counter) + 1));
   }

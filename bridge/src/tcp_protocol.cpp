@@ -50,6 +50,22 @@ std::optional<FrameHeader> decode_header(const std::byte* in, std::string& why) 
   return h;
 }
 
+std::optional<Hello> parse_hello(std::span<const std::byte> payload) {
+  if (payload.size() < 4) return std::nullopt;
+  Hello h;
+  h.role = load_le<std::uint16_t>(payload.data());
+  const auto name_bytes = load_le<std::uint16_t>(payload.data() + 2);
+  if (h.role > 1 || name_bytes > kMaxNameBytes || std::size_t{4} + name_bytes != payload.size()) return std::nullopt;
+  h.name.assign(reinterpret_cast<const char*>(payload.data() + 4), name_bytes);
+  return h;
+}
+
+std::optional<WaitRequest> parse_wait(std::span<const std::byte> payload) {
+  if (payload.size() != 10) return std::nullopt;
+  return WaitRequest{load_le<std::uint16_t>(payload.data()), load_le<std::uint32_t>(payload.data() + 2),
+                     load_le<std::uint32_t>(payload.data() + 6)};
+}
+
 Sha256Digest auth_mac(std::span<const std::byte> key, std::span<const std::byte> nonce, std::string_view name) {
   std::vector<std::byte> message(nonce.begin(), nonce.end());
   const auto* context = reinterpret_cast<const std::byte*>(kAuthContext);

@@ -173,13 +173,13 @@ void TcpServer::Impl::serve(asio::ip::tcp::socket& socket, std::uint16_t slot) {
     refuse(why.empty() ? "expected a hello frame" : why, &TcpServerStatistics::bad_frames);
     return;
   }
-  const auto role = load_le<std::uint16_t>(payload);
-  const auto name_bytes = load_le<std::uint16_t>(payload + 2);
-  if (role > 1 || name_bytes > tcp::kMaxNameBytes || 4u + name_bytes != h.payload_bytes) {
+  const auto hello = tcp::parse_hello(std::span<const std::byte>(payload, h.payload_bytes));
+  if (!hello) {
     refuse("malformed hello", &TcpServerStatistics::bad_frames);
     return;
   }
-  const std::string name(reinterpret_cast<const char*>(payload + 4), name_bytes);
+  const std::uint16_t role = hello->role;
+  const std::string& name = hello->name;
   std::array<std::byte, tcp::kNonceBytes> nonce{};
   {
     std::lock_guard lock(mutex);
@@ -236,15 +236,14 @@ void TcpServer::Impl::serve(asio::ip::tcp::socket& socket, std::uint16_t slot) {
         break;
       }
       case tcp::FrameType::kWait: {
-        if (h.payload_bytes != 10) {
+        const auto wait = tcp::parse_wait(std::span<const std::byte>(payload, h.payload_bytes));
+        if (!wait) {
           refuse("malformed wait frame", &TcpServerStatistics::bad_frames);
           return;
         }
-        const auto address = load_le<std::uint16_t>(payload);
-        const auto last = load_le<std::uint32_t>(payload + 2);
-        const auto timeout_ms = load_le<std::uint32_t>(payload + 6);
         std::uint32_t value = 0;
-        const Status status = handlers.wait(address, last, std::chrono::milliseconds(timeout_ms), value);
+        const Status status =
+            handlers.wait(wait->address, wait->last_seen, std::chrono::milliseconds(wait->timeout_ms), value);
         store_le<std::uint32_t>(payload, static_cast<std::uint32_t>(status));
         store_le<std::uint32_t>(payload + 4, value);
         if (internal::write_frame(fd, *buffer, tcp::FrameType::kWaitReply, h.sequence, 8, kSendTimeoutMs) !=

@@ -168,7 +168,9 @@ json parse_file(const std::filesystem::path& file) {
   if (!in) throw std::runtime_error(file.string() + ": cannot open the scenario file");
   try {
     return json::parse(in, nullptr, true, true);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // Any parser exception (a number beyond double's range is out_of_range):
+    // a bad file, not a crash (found by tests/fuzz/fuzz_scenario).
     throw std::runtime_error(file.string() + ": not valid JSON: " + e.what());
   }
 }

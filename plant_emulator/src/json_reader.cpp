@@ -23,7 +23,10 @@ JsonNode parse_json_text(std::string_view text, const std::string& display_name)
   auto doc = std::make_shared<nlohmann::json>();
   try {
     *doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // Every parser exception, not only parse_error: a number beyond double's
+    // range is out_of_range, and must be a bad file, not a crash (found by
+    // tests/fuzz/fuzz_scenario).
     throw DataFileError(display_name + ": invalid JSON: " + e.what());
   }
   const nlohmann::json* root = doc.get();

@@ -205,6 +205,21 @@ TEST_F(HostTest, JournalUndoesAnInterruptedBatchInReverse) {
   EXPECT_EQ(journal->active, 0u);
 }
 
+// Regression (found by tests/fuzz/fuzz_host_batch): the host's count of 0x310A
+// writes must be undone with the batch, or recovery leaves a refresh counted.
+TEST_F(HostTest, RollbackAlsoUndoesTheAxisDisconnectWriteCount) {
+  const auto reference = std::make_unique<OffsetSpace>(*space_);
+  const std::uint8_t bits = 0x0F;
+  writer_.add_write(0x310A, 1, &bits);
+  auto journal = std::make_unique<WriteJournal>();
+  ASSERT_TRUE(apply(ClientRole::kClient, journal.get()).accepted());
+  EXPECT_EQ(peek<std::uint16_t>(0x66C2), 1);
+  journal->active = 1;
+  roll_back(*journal, *space_);
+  EXPECT_EQ(peek<std::uint16_t>(0x66C2), 0);
+  EXPECT_EQ(0, std::memcmp(space_.get(), reference.get(), sizeof(OffsetSpace)));
+}
+
 TEST_F(HostTest, ApplicationCountSaturatesAt255) {
   for (int i = 0; i < 300; ++i) note_application_connected(*space_);
   EXPECT_EQ(peek<std::uint8_t>(0x330E), 255);

@@ -55,6 +55,21 @@ void encode_header(const FrameHeader& header, std::byte* out);
 // Checks magic, version, type and size; on failure returns nullopt and says why.
 std::optional<FrameHeader> decode_header(const std::byte* in, std::string& why);
 
+// The payloads a server parses, as pure functions (the fuzz targets call
+// them too). nullopt for anything malformed.
+struct Hello {
+  std::uint16_t role = 0;  // bridge::ClientRole
+  std::string name;
+};
+std::optional<Hello> parse_hello(std::span<const std::byte> payload);
+
+struct WaitRequest {
+  std::uint16_t address = 0;
+  std::uint32_t last_seen = 0;
+  std::uint32_t timeout_ms = 0;
+};
+std::optional<WaitRequest> parse_wait(std::span<const std::byte> payload);
+
 // The MAC a client proves its key with.
 Sha256Digest auth_mac(std::span<const std::byte> key, std::span<const std::byte> nonce, std::string_view name);
 
