@@ -34,3 +34,8 @@ add_executable(spacs-bench
 target_link_libraries(spacs-bench PRIVATE spacs_tools_support CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 spacs_target_warnings(spacs-bench)
 install(TARGETS spacs-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The load test (issue 8): many clients at 1 kHz against one bridge.
+add_executable(spacs-load bench/load_main.cpp)
+target_link_libraries(spacs-load PRIVATE spacs_tools_support CLI11::CLI11 nlohmann_json::nlohmann_json)
+spacs_target_warnings(spacs-load)
