@@ -78,7 +78,9 @@ class ShmConnection final : public Connection {
     // Wait in slices so that a daemon that dies meanwhile is noticed within
     // the liveness limit, not only at the caller's (possibly long) timeout.
     for (;;) {
-      if (Status s = ensure_live(); s != Status::kOk) return s;
+      // A host that died or went stale is "host lost" here, never kTimeout:
+      // a waiter must be able to tell a dead bridge from a silent peer.
+      if (Status s = ensure_live(); s != Status::kOk) return Status::kSendMsg;
       Segment& seg = *segment_;
       const auto i = static_cast<std::size_t>(index);
       const std::int64_t remaining = deadline - monotonic_ns();

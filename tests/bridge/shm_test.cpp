@@ -352,7 +352,8 @@ TEST_F(ShmTest, DoorbellWaitNoticesADeadDaemon) {
   daemon_.wait();
   const auto t0 = Clock::now();
   std::uint32_t frame = 0;
-  EXPECT_EQ(controller->wait_doorbell(0x66D8, 0, std::chrono::seconds(10), frame), Status::kTimeout);
+  // A dead host is "host lost", not "the peer did not ring".
+  EXPECT_EQ(controller->wait_doorbell(0x66D8, 0, std::chrono::seconds(10), frame), Status::kSendMsg);
   EXPECT_LT(seconds_since(t0), 2.0);
 }
 

@@ -116,6 +116,9 @@ struct Session {
 int finish_run(const Session& s, int outcome) {
   const fs::path metrics = s.dir / "metrics.json";
   if (fs::exists(metrics)) {
+    if (outcome != kPassed) {
+      std::fprintf(stderr, "\nthe run did not complete: its metrics cover only the flight until it stopped\n");
+    }
     print_bounds(metrics);
     if (outcome == kPassed) outcome = metrics_passed(metrics) ? kPassed : kFailedBounds;
   } else if (outcome == kPassed) {
