@@ -92,7 +92,7 @@ Connection& BridgeDaemon::upstream_for(ClientRole role) {
 
 Status BridgeDaemon::handle_batch(std::span<std::byte> batch, const BatchOrigin& origin) {
   shm::Segment& seg = mapping_->segment();
-  if (options_.upstream.empty()) return shm::apply_locked(seg, batch, origin);
+  if (options_.upstream.empty()) return shm::apply_locked(seg, batch, origin, shm::kDaemonJournal);
   Status status;
   {
     std::lock_guard lock(upstream_mutex_);

@@ -70,6 +70,10 @@ Writer::Writer(const std::string& path, const Header& header) : path_(path) {
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create offset log " + path + ": " + std::strerror(errno));
   }
+  // Large writes: a recording runs at tens of MB/s, and each write(2) is a
+  // kernel entry taken from the cores the loop runs on.
+  file_buffer_.resize(std::size_t{1} << 20);
+  std::setvbuf(file_, file_buffer_.data(), _IOFBF, file_buffer_.size());
   std::vector<std::byte> bytes(kFixedHeaderBytes + header.metadata_json.size() + 4);
   std::memcpy(bytes.data(), kMagic, 8);
   store_le<std::uint32_t>(bytes.data() + 8, kFormatVersion);
@@ -91,7 +95,66 @@ Writer::~Writer() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
+namespace {
+// One record's id, offset and size in one word, for cheap shape comparison.
+std::uint64_t pack_shape(std::uint32_t id, std::uint32_t offset, std::uint32_t size) {
+  return (std::uint64_t{id} << 56) | (std::uint64_t{offset} << 32) | size;
+}
+
+// When `batch` has exactly the records of `shape`, appends its data bytes to
+// `delta` and returns true; one pass, no allocation beyond `delta`'s growth.
+bool gather_if_same_shape(std::span<const std::byte> batch, const std::vector<std::uint64_t>& shape,
+                          std::vector<std::byte>& delta) {
+  std::size_t pos = 0;
+  for (std::uint64_t want : shape) {
+    if (pos + 12 > batch.size()) return false;
+    const auto id = load_le<std::uint32_t>(batch.data() + pos);
+    const auto offset = load_le<std::uint32_t>(batch.data() + pos + 4);
+    const auto size = load_le<std::uint32_t>(batch.data() + pos + 8);
+    if (pack_shape(id, offset, size) != want) return false;
+    const std::size_t header = id == kWriteRecordId ? kWriteHeaderBytes
+                               : id == kReadRecordId ? kReadHeaderBytes
+                                                     : kRead64HeaderBytes;
+    if (pos + header + size > batch.size()) return false;
+    const std::byte* data = batch.data() + pos + header;
+    delta.insert(delta.end(), data, data + size);
+    pos += header + size;
+  }
+  return true;
+}
+}  // namespace
+
 void Writer::append(RecordInfo info, std::span<const std::byte> payload) {
+  if (info.type != RecordType::kBatch || info.status != Status::kOk) {
+    write_record(info, payload);
+    return;
+  }
+  ShapeCache& cache = shapes_[{info.client_slot, info.client_pid}];
+  for (std::size_t i = 0; i < cache.used; ++i) {
+    const Shape& known = cache.entries[i];
+    if (known.bytes != payload.size() || known.records.empty()) continue;
+    delta_.assign(1, static_cast<std::byte>(i));
+    if (!gather_if_same_shape(payload, known.records, delta_)) continue;
+    // Data only: no pDest fields travel in a delta record.
+    info.type = RecordType::kBatchDelta;
+    write_record(info, delta_);
+    return;
+  }
+  // A new shape: a full batch, with the client's pointers cleared so that
+  // equal runs give equal logs.
+  full_.assign(payload.begin(), payload.end());
+  clear_client_pointers(full_);
+  Shape shape;
+  shape.bytes = payload.size();
+  for (const RecordRef& r : list_records(full_)) shape.records.push_back(pack_shape(r.id, r.offset, r.size));
+  cache.entries[cache.next] = std::move(shape);
+  cache.next = (cache.next + 1) % kShapeCache;
+  cache.used = std::min(cache.used + 1, kShapeCache);
+  write_record(info, full_);
+}
+
+void Writer::write_record(const RecordInfo& record, std::span<const std::byte> payload) {
+  RecordInfo info = record;
   std::array<std::byte, kRecordHeaderBytes> head{};
   info.sequence = records_;
   encode_record_header(info, static_cast<std::uint32_t>(payload.size()), head.data());
@@ -129,10 +192,10 @@ Reader::Reader(const std::string& path) : path_(path) {
     throw std::runtime_error(path + ": not a spacs offset log (bad magic)");
   }
   header_.format_version = load_le<std::uint32_t>(fixed.data() + 8);
-  if (header_.format_version != kFormatVersion) {
+  if (header_.format_version < kOldestReadableVersion || header_.format_version > kFormatVersion) {
     throw std::runtime_error(path + ": offset-log format version " +
-                             std::to_string(header_.format_version) + "; this spacs reads version " +
-                             std::to_string(kFormatVersion));
+                             std::to_string(header_.format_version) + "; this spacs reads versions " +
+                             std::to_string(kOldestReadableVersion) + " to " + std::to_string(kFormatVersion));
   }
   const auto header_bytes = load_le<std::uint32_t>(fixed.data() + 12);
   const auto metadata_bytes = load_le<std::uint32_t>(fixed.data() + 32);
@@ -220,6 +283,34 @@ std::optional<Record> Reader::next() {
   info.client_pid = load_le<std::uint32_t>(head.data() + 40);
   info.role = static_cast<ClientRole>(load_le<std::uint8_t>(head.data() + 44));
   position_ = start + head.size() + payload_bytes;
+  const auto key = std::make_pair(info.client_slot, info.client_pid);
+  if (info.type == RecordType::kBatch && info.status == Status::kOk) {
+    BatchCache& cache = batches_[key];  // the writer's round robin, mirrored
+    cache.entries[cache.next] = record.payload;
+    cache.next = (cache.next + 1) % kShapeCache;
+    cache.used = std::min(cache.used + 1, kShapeCache);
+  } else if (info.type == RecordType::kBatchDelta) {
+    // Rebuild the full batch: a cached batch of this client with the new data.
+    BatchCache& cache = batches_[key];
+    const std::size_t index =
+        record.payload.empty() ? kShapeCache : static_cast<std::size_t>(record.payload[0]);
+    if (index >= cache.used) {
+      return fail(ReadState::kCorrupt, "corrupt: " + where + " continues a batch this client never sent");
+    }
+    std::vector<std::byte>& full = cache.entries[index];
+    std::size_t from = 1;
+    for (const RecordRef& r : list_records(full)) {
+      if (from + r.size > record.payload.size()) break;
+      std::memcpy(full.data() + r.data_pos, record.payload.data() + from, r.size);
+      from += r.size;
+    }
+    if (from != record.payload.size()) {
+      return fail(ReadState::kCorrupt, "corrupt: " + where + " holds " + std::to_string(record.payload.size() - 1) +
+                                           " data bytes for a batch that carries " + std::to_string(from - 1));
+    }
+    record.payload = full;
+    info.type = RecordType::kBatch;
+  }
   ++records_read_;
   if (info.type == RecordType::kEnd) {
     ended_ = true;

@@ -13,7 +13,10 @@ std::atomic_ref<T> atomic(T& field) {
   return std::atomic_ref<T>(field);
 }
 
-constexpr std::uint64_t round8(std::uint64_t n) { return (n + 7) & ~std::uint64_t{7}; }
+// Entries start on cache lines: consecutive entries come from different
+// processes, and a line shared by two of them would bounce between cores on
+// every batch (the cost is some 32 bytes of padding per entry).
+constexpr std::uint64_t round_to_line(std::uint64_t n) { return (n + 63) & ~std::uint64_t{63}; }
 
 // Copies into the ring at byte position `pos`, splitting at the end.
 void copy_in(RecordRing& ring, std::uint64_t pos, const void* src, std::size_t n) {
@@ -40,11 +43,11 @@ void wake_recorder(RecordRing& ring, bool process_shared) {
 bool ring_append(RecordRing& ring, const BatchOrigin& origin, std::uint32_t frame,
                  std::int64_t time_ns, Status status, std::span<const std::byte> batch,
                  bool process_shared) noexcept {
-  const std::uint64_t entry = round8(sizeof(RingEntryHeader) + batch.size());
-  const std::uint64_t gap_entry = round8(sizeof(RingEntryHeader) + 8);
+  const std::uint64_t entry = round_to_line(sizeof(RingEntryHeader) + batch.size());
+  const std::uint64_t gap_entry = round_to_line(sizeof(RingEntryHeader) + 8);
   const std::size_t name_bytes = std::min<std::size_t>(origin.name.size(), 64);
   const bool announce = origin.announced_epoch != nullptr && *origin.announced_epoch != ring.epoch;
-  const std::uint64_t client_entry = announce ? round8(sizeof(RingEntryHeader) + name_bytes) : 0;
+  const std::uint64_t client_entry = announce ? round_to_line(sizeof(RingEntryHeader) + name_bytes) : 0;
   const std::uint64_t write = ring.write_pos;  // only producers (under the lock) write it
   const std::uint64_t pending = ring.pending_gap;
   const std::uint64_t need = entry + client_entry + (pending != 0 ? gap_entry : 0);
@@ -117,9 +120,16 @@ std::size_t ring_drain(RecordRing& ring, const RingSink& sink, bool process_shar
     RingEntryHeader h{};
     copy_out(ring, read, &h, sizeof h);
     const std::size_t payload = h.payload_bytes;
-    scratch.resize(payload);
-    copy_out(ring, read + sizeof h, scratch.data(), payload);
-    sink(h, std::span(scratch).first(payload));
+    const std::size_t at = static_cast<std::size_t>((read + sizeof h) % kRecordRingBytes);
+    if (at + payload <= kRecordRingBytes) {
+      // Contiguous (nearly always): hand the ring's bytes over without a copy;
+      // producers cannot overwrite them before read_pos moves on.
+      sink(h, std::span<const std::byte>(ring.data.data() + at, payload));
+    } else {
+      scratch.resize(payload);
+      copy_out(ring, read + sizeof h, scratch.data(), payload);
+      sink(h, std::span(scratch).first(payload));
+    }
     read += h.entry_bytes;
     ++count;
   }

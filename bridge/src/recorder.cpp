@@ -77,10 +77,7 @@ void Recorder::drain() {
         }
         info.type = log::RecordType::kBatch;
         info.status = static_cast<Status>(h.status);
-        // The payload aliases the drain's scratch buffer: edit a copy.
-        batch_copy_.assign(payload.begin(), payload.end());
-        log::clear_client_pointers(batch_copy_);
-        writer_->append(info, batch_copy_);
+        writer_->append(info, payload);  // the writer clears client pointers where it stores them
         records_.fetch_add(1, std::memory_order_relaxed);
         batches_.fetch_add(1, std::memory_order_relaxed);
       },

@@ -81,6 +81,27 @@ void init_robust_mutex(pthread_mutex_t& mutex) {
   pthread_mutexattr_destroy(&attr);
 }
 
+// Maps every page of the segment into this process now, writable, rather
+// than one page fault at a time on the hot path (the recording ring alone is
+// 16 MiB: thousands of faults in the first seconds of a run).
+void prefault(void* address, std::size_t bytes) {
+#if defined(MADV_POPULATE_WRITE)
+  if (::madvise(address, bytes, MADV_POPULATE_WRITE) == 0) return;
+#endif
+  // Older kernels: touch one byte per page (reads map shared tmpfs pages).
+  volatile const std::byte* p = static_cast<const std::byte*>(address);
+  std::byte sink{};
+  for (std::size_t i = 0; i < bytes; i += 4096) sink ^= p[i];
+  (void)sink;
+}
+
+// The dead holder's half batch, undone from the journal it was writing.
+void recover_dead_holder(Segment& segment) {
+  const std::uint32_t owner = segment.header.journal_owner;
+  if (owner <= kDaemonJournal) roll_back(segment.journals[owner], segment.space);
+  segment.header.journal_owner = kNoJournal;
+}
+
 }  // namespace
 
 std::string segment_name(std::string_view instance) { return "spacs-" + std::string(instance); }
@@ -172,6 +193,7 @@ CreateResult create_segment(std::string_view instance, std::uint32_t flags) {
     shm.truncate(static_cast<bip::offset_t>(sizeof(Segment)));
     bip::mapped_region region(shm, bip::read_write);
     auto* segment = static_cast<Segment*>(region.get_address());
+    prefault(region.get_address(), region.get_size());
     // ftruncate gives zero pages; set the fields, then publish kLive last.
     SegmentHeader& h = segment->header;
     h.magic = kSegmentMagic;
@@ -184,6 +206,7 @@ CreateResult create_segment(std::string_view instance, std::uint32_t flags) {
     h.owner_uid = static_cast<std::uint32_t>(::geteuid());
     h.generation = std::random_device{}() | (std::uint64_t{std::random_device{}()} << 32);
     h.heartbeat_ns = monotonic_ns();
+    h.journal_owner = kNoJournal;
     init_robust_mutex(h.space_lock);
     initialize_offset_space(segment->space);
     atomic(h.state).store(static_cast<std::uint32_t>(SegmentState::kLive), std::memory_order_release);
@@ -257,6 +280,7 @@ AttachResult attach_segment(std::string_view instance, std::chrono::milliseconds
           }
           status = liveness(segment, monotonic_ns());
           if (status == Status::kOk) {
+            prefault(region.get_address(), region.get_size());
             result.mapping = std::make_unique<BoostMappedSegment>(std::string(instance),
                                                                   std::move(shm), std::move(region));
             return result;
@@ -286,6 +310,25 @@ AttachResult attach_segment(std::string_view instance, std::chrono::milliseconds
 }
 
 Status lock_space(Segment& segment) noexcept {
+  // Spin on trylock first: a holder releases within microseconds (a batch is
+  // a memory copy), while sleeping in the kernel costs a futex wait, the
+  // holder's wake syscall and a scheduler wake-up. In lockstep the peer rushes
+  // in right after a doorbell, while the ringer still holds the lock, so this
+  // is the common case there. Robust mutexes do not spin by themselves.
+  const std::int64_t spin_until = monotonic_ns() + kLockSpinNs;
+  for (unsigned i = 1;; ++i) {
+    const int rc = pthread_mutex_trylock(&segment.header.space_lock);
+    if (rc == 0) return Status::kOk;
+    if (rc == EOWNERDEAD) {
+      recover_dead_holder(segment);
+      pthread_mutex_consistent(&segment.header.space_lock);
+      atomic(segment.header.lock_recoveries).fetch_add(1, std::memory_order_relaxed);
+      return Status::kOk;
+    }
+    if (rc != EBUSY) return Status::kSendMsg;
+    cpu_relax();
+    if ((i & 31u) == 0 && monotonic_ns() >= spin_until) break;
+  }
   timespec deadline{};
 #if defined(__SANITIZE_THREAD__)
   // GCC 12's ThreadSanitizer does not intercept pthread_mutex_clocklock and
@@ -303,7 +346,7 @@ Status lock_space(Segment& segment) noexcept {
   if (rc == EOWNERDEAD) {
     // The previous holder died inside a batch: undo its partial writes so that
     // no client ever observes a torn batch, then mark the lock usable again.
-    roll_back(segment.journal, segment.space);
+    recover_dead_holder(segment);
     pthread_mutex_consistent(&segment.header.space_lock);
     atomic(segment.header.lock_recoveries).fetch_add(1, std::memory_order_relaxed);
     return Status::kOk;
@@ -321,9 +364,14 @@ void ring_doorbells(Segment& segment, std::uint8_t rung) noexcept {
   }
 }
 
-Status apply_locked(Segment& segment, std::span<std::byte> batch, const BatchOrigin& origin) noexcept {
+Status apply_locked(Segment& segment, std::span<std::byte> batch, const BatchOrigin& origin,
+                    std::uint32_t journal) noexcept {
   if (Status s = lock_space(segment); s != Status::kOk) return s;
-  const HostOutcome outcome = apply_batch(batch, segment.space, origin.role, &segment.journal);
+  WriteJournal* undo = journal <= kDaemonJournal ? &segment.journals[journal] : nullptr;
+  // Who may die holding the lock: the next locker rolls back this journal.
+  segment.header.journal_owner = undo != nullptr ? journal : kNoJournal;
+  const HostOutcome outcome = apply_batch(batch, segment.space, origin.role, undo);
+  segment.header.journal_owner = kNoJournal;
   const Status status = outcome.accepted() ? Status::kOk : Status::kData;
   if (atomic(segment.ring.enabled).load(std::memory_order_acquire) != 0) {
     // Under the lock, so the log has the batches in the order they were applied.

@@ -184,7 +184,8 @@ class ShmConnection final : public Connection {
   }
 
   Status transact_local(std::span<std::byte> batch) noexcept {
-    return shm::apply_locked(*segment_, batch, origin_);
+    // The slot's own journal (no slot: apply without one, see claim_slot).
+    return shm::apply_locked(*segment_, batch, origin_, slot_ != nullptr ? origin_.slot : shm::kNoJournal);
   }
 
   Status transact_serviced(std::span<std::byte> batch) noexcept {

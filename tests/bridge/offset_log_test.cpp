@@ -198,9 +198,11 @@ TEST(RecordRingTest, KeepsOrderAcrossTheWrapAndReportsGaps) {
     frames.push_back(h.frame);
   };
   std::uint32_t frame = 0;
-  // Three passes over the 16 MiB ring, draining halfway: entries straddle the end.
+  // Half the ring per pass, drained after each: six passes go round it three
+  // times, so entries straddle its end.
+  const std::size_t per_half = kRecordRingBytes / 2 / (batch.size() + 64);
   for (int pass = 0; pass < 6; ++pass) {
-    for (int i = 0; i < 280; ++i, ++frame) {
+    for (std::size_t i = 0; i < per_half; ++i, ++frame) {
       batch[0] = static_cast<std::byte>(frame & 0xFF);
       ASSERT_TRUE(ring_append(*ring, kOrigin, frame, 0, Status::kOk, batch, false));
     }
@@ -211,7 +213,7 @@ TEST(RecordRingTest, KeepsOrderAcrossTheWrapAndReportsGaps) {
 
   // No consumer: once full, an append waits kRecordWaitNs, then drops and counts.
   std::uint32_t appended = 0, dropped = 0;
-  for (int i = 0; i < 600; ++i, ++frame) {
+  for (std::size_t i = 0; i < 3 * per_half; ++i, ++frame) {
     batch[0] = static_cast<std::byte>(frame & 0xFF);
     (ring_append(*ring, kOrigin, frame, 0, Status::kOk, batch, false) ? appended : dropped)++;
   }

@@ -291,8 +291,9 @@ TEST_F(ShmTest, DeadLockHolderIsRecoveredAndItsHalfBatchRolledBack) {
     BatchWriter writer(storage);
     const std::uint32_t torn = 0xDEADDEAD;
     writer.add_write(0x4300, 4, &torn);
-    apply_batch(writer.finish(), seg.space, ClientRole::kClient, &seg.journal);
-    seg.journal.active = 1;  // as if killed between two records
+    seg.header.journal_owner = 5;  // as a client in slot 5 would, under the lock
+    apply_batch(writer.finish(), seg.space, ClientRole::kClient, &seg.journals[5]);
+    seg.journals[5].active = 1;  // as if killed between two records
     // Die as a crash does: holding the lock, with the segment still mapped
     // (an unmapped futex could not be reached by the kernel's robust list).
     ::kill(::getpid(), SIGKILL);

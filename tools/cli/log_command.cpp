@@ -5,6 +5,7 @@
 #include <cstring>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -59,9 +60,10 @@ int log_info(const std::string& path, bool json) {
   std::uint32_t first_frame = 0, last_frame = 0;
   std::int64_t last_time = 0;
   bool any_frame = false;
+  std::error_code size_error;
+  bytes = std::filesystem::file_size(path, size_error);
   while (auto r = reader->next()) {
     ++records;
-    bytes += log::kRecordHeaderBytes + r->payload.size();
     const auto key = std::make_pair(r->info.client_slot, r->info.client_pid);
     switch (r->info.type) {
       case log::RecordType::kClient: {
@@ -94,7 +96,9 @@ int log_info(const std::string& path, bool json) {
         gaps += n;
         break;
       }
-      case log::RecordType::kEnd: break;
+      case log::RecordType::kEnd:
+      case log::RecordType::kBatchDelta:  // the reader rebuilds these into kBatch
+        break;
     }
   }
   const char* state = "complete";

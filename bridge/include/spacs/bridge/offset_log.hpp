@@ -1,5 +1,5 @@
 // The offset log (.sol): every batch a host applied, with its replies, in the
-// order the host applied them. Format version 1, little-endian:
+// order the host applied them. Format version 2, little-endian:
 //
 //   file header   magic "SPACSOL\x1a", u32 format version, u32 header bytes,
 //                 u64 offset-catalog identity, i64 start (Unix ns), u32 metadata
@@ -15,6 +15,17 @@
 //                   kBatch   the batch after the host answered it (writes and
 //                            replies), pDest fields zeroed so that logs of equal
 //                            runs are byte-identical
+//                   kBatchDelta  a batch with exactly the records (ids, offsets,
+//                            sizes) of one of the same client's last kShapeCache
+//                            distinct batch shapes: u8 index of that shape, then
+//                            only its data bytes (write data, replies), in record
+//                            order. A control loop sends the same few batch shapes
+//                            every step (read the state, write the commands), so
+//                            this keeps a recording to a fraction of its size and
+//                            the recorder off the loop's CPUs. Writer and reader
+//                            keep the same cache (a full batch replaces entries
+//                            round robin); readers rebuild the full batch and
+//                            never return this type.
 //                   kClient  the client's application name (first record of a slot/pid)
 //                   kGap     u64 count of batches the recorder could not keep
 //                   kEnd     u64 records, u64 gaps: written on an orderly close
@@ -24,8 +35,10 @@
 // offset) from "truncated" (ends inside a record: how many whole records).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -37,13 +50,15 @@
 
 namespace spacs::bridge::log {
 
-inline constexpr std::uint32_t kFormatVersion = 1;
+inline constexpr std::uint32_t kFormatVersion = 2;
+inline constexpr std::uint32_t kOldestReadableVersion = 1;  // version 1 had no delta records
+inline constexpr std::size_t kShapeCache = 4;                 // batch shapes remembered per client
 inline constexpr std::uint32_t kRecordSync = 0x31434552;  // "REC1"
 inline constexpr std::size_t kRecordHeaderBytes = 48;
 inline constexpr std::size_t kMaxPayloadBytes = kMappingBytes;
 inline constexpr char kMagic[8] = {'S', 'P', 'A', 'C', 'S', 'O', 'L', '\x1a'};
 
-enum class RecordType : std::uint16_t { kBatch = 1, kClient = 2, kGap = 3, kEnd = 4 };
+enum class RecordType : std::uint16_t { kBatch = 1, kClient = 2, kGap = 3, kEnd = 4, kBatchDelta = 5 };
 
 struct RecordInfo {
   RecordType type = RecordType::kBatch;
@@ -88,10 +103,25 @@ class Writer {
   std::uint64_t bytes() const { return bytes_; }
 
  private:
+  using ClientKey = std::pair<std::uint16_t, std::uint32_t>;
+  struct Shape {
+    std::vector<std::uint64_t> records;  // id, offset, size packed per record
+    std::size_t bytes = 0;
+  };
+  struct ShapeCache {
+    std::array<Shape, kShapeCache> entries;
+    std::size_t used = 0, next = 0;  // round-robin replacement, mirrored by the reader
+  };
+  void write_record(const RecordInfo& info, std::span<const std::byte> payload);
+
   std::FILE* file_ = nullptr;
   std::string path_;
   std::uint64_t records_ = 0;
   std::uint64_t bytes_ = 0;
+  std::map<ClientKey, ShapeCache> shapes_;
+  std::vector<std::byte> delta_;
+  std::vector<std::byte> full_;
+  std::vector<char> file_buffer_;
 };
 
 enum class ReadState : std::uint8_t {
@@ -122,6 +152,11 @@ class Reader {
   std::FILE* file_ = nullptr;
   std::string path_;
   Header header_;
+  struct BatchCache {
+    std::array<std::vector<std::byte>, kShapeCache> entries;
+    std::size_t used = 0, next = 0;
+  };
+  std::map<std::pair<std::uint16_t, std::uint32_t>, BatchCache> batches_;
   std::uint64_t position_ = 0;
   std::uint64_t records_read_ = 0;
   bool ended_ = false;

@@ -26,7 +26,7 @@
 
 namespace spacs::bridge {
 
-inline constexpr std::size_t kRecordRingBytes = std::size_t{16} << 20;
+inline constexpr std::size_t kRecordRingBytes = std::size_t{4} << 20;
 inline constexpr std::int64_t kRecordWaitNs = 2'000'000;
 
 // The entry types match log::RecordType.

@@ -52,7 +52,6 @@ class Recorder {
   std::unique_ptr<log::Writer> writer_;
   std::int64_t start_ns_;
   std::vector<std::byte> scratch_;
-  std::vector<std::byte> batch_copy_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> records_{0}, batches_{0}, gaps_{0}, bytes_{0};
   bool stopped_ = false;

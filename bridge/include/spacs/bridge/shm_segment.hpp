@@ -7,7 +7,9 @@
 //                   doorbell sleeper counts, counters
 //   ClientSlot[64]  one per attached connection: pid, role, counters, and the
 //                   serviced-mode request state
-//   WriteJournal    undo log of the batch being applied (robust atomicity)
+//   WriteJournal[65] undo logs of the batch being applied (robust atomicity):
+//                   one per slot and one for the daemon, so that the journal's
+//                   cache lines stay with the process that writes them
 //   OffsetSpace     the 64 KiB FSUIPC offset space
 //   ServiceBuffer[] serviced mode: each client's request/reply buffer
 //   RecordRing      applied batches on their way to the offset log (record_ring.hpp)
@@ -37,7 +39,7 @@
 namespace spacs::bridge::shm {
 
 inline constexpr std::uint64_t kSegmentMagic = 0x4D48535343415053ull;  // "SPACSSHM"
-inline constexpr std::uint32_t kLayoutVersion = 2;
+inline constexpr std::uint32_t kLayoutVersion = 3;
 inline constexpr std::size_t kMaxClients = 64;
 // INTERFACES.md: the heartbeat ticks at least every 100 ms; a segment whose
 // heartbeat is older than 1 s is stale.
@@ -46,6 +48,8 @@ inline constexpr std::int64_t kStaleAfterNs = 1'000'000'000;
 // How long a client waits for the lock before FSUIPC_ERR_TIMEOUT (a live
 // holder stopped by a debugger, say); a dead holder is recovered at once.
 inline constexpr std::int64_t kLockTimeoutNs = 1'000'000'000;
+// How long a locker spins on trylock before it sleeps in the kernel.
+inline constexpr std::int64_t kLockSpinNs = 20'000;
 
 enum class SegmentState : std::uint32_t { kInitializing = 0, kLive = 1, kStopping = 2, kStopped = 3 };
 
@@ -89,6 +93,8 @@ struct alignas(64) SegmentHeader {
   std::uint32_t service_doorbell;  // bumped by a client that submitted a request
   std::uint32_t service_waiters;
   std::uint64_t lock_recoveries;  // dead lock holders recovered
+  std::uint32_t journal_owner;    // whose journal the lock holder writes (kNoJournal: none)
+  std::uint32_t reserved_journal;
   std::uint64_t clients_seen;
   // counters of clients that have gone (the daemon folds their slots in)
   std::uint64_t departed_batches;
@@ -100,10 +106,14 @@ struct alignas(64) ServiceBuffer {
   std::array<std::byte, kMappingBytes> bytes;
 };
 
+// Journal index of the daemon's own applies (serviced, tcp); slots use their index.
+inline constexpr std::uint32_t kDaemonJournal = kMaxClients;
+inline constexpr std::uint32_t kNoJournal = 0xFFFFFFFFu;
+
 struct Segment {
   SegmentHeader header;
   std::array<ClientSlot, kMaxClients> clients;
-  WriteJournal journal;
+  std::array<WriteJournal, kMaxClients + 1> journals;
   OffsetSpace space;
   std::array<ServiceBuffer, kMaxClients> service;
   RecordRing ring;
@@ -170,9 +180,11 @@ void unlock_space(Segment& segment) noexcept;
 // Wakes the sleepers of every doorbell in `rung` (HostOutcome::doorbells_rung).
 void ring_doorbells(Segment& segment, std::uint8_t rung) noexcept;
 
-// Applies `batch` for its origin under the robust lock, copies it into the
-// recording ring when recording is on, and rings the doorbells it wrote: the
-// one way a batch meets a segment's offset space.
-Status apply_locked(Segment& segment, std::span<std::byte> batch, const BatchOrigin& origin) noexcept;
+// Applies `batch` for its origin under the robust lock, with the undo journal
+// `journal` (a slot index or kDaemonJournal), copies it into the recording
+// ring when recording is on, and rings the doorbells it wrote: the one way a
+// batch meets a segment's offset space.
+Status apply_locked(Segment& segment, std::span<std::byte> batch, const BatchOrigin& origin,
+                    std::uint32_t journal) noexcept;
 
 }  // namespace spacs::bridge::shm
