@@ -108,8 +108,11 @@ int main(int argc, char** argv) {
       return !session->done() && !g_stop;
     });
     if (!st.note.empty()) spdlog::warn("real-time loop: {}", st.note);
-    spdlog::info("real-time loop: {} ticks, {} overruns, max lateness {:.1f} us, SCHED_FIFO {}, mlockall {}", st.ticks,
-                 st.overruns, st.max_lateness_us, st.fifo_granted ? "yes" : "no", st.memory_locked ? "yes" : "no");
+    spdlog::info(
+        "real-time loop: {} ticks, {} overruns, lateness p50 {:.0f} / p99 {:.0f} / max {:.1f} us, wake margin {:.0f} us, "
+        "spinning {:.1f}% of a core, SCHED_FIFO {}, mlockall {}",
+        st.ticks, st.overruns, st.lateness.quantile_us(0.5), st.lateness.quantile_us(0.99), st.max_lateness_us,
+        st.final_margin_us, 100.0 * st.spin_fraction, st.fifo_granted ? "yes" : "no", st.memory_locked ? "yes" : "no");
   }
 
   const control::MetricsResult m = session->finish();

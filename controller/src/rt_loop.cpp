@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -12,15 +13,47 @@
 
 namespace spacs::control {
 
+void LatenessHistogram::add(double lateness_us) {
+  const double clamped = std::clamp(lateness_us, 0.0, static_cast<double>(kBins - 1));
+  ++count[static_cast<std::size_t>(clamped)];
+  ++total;
+}
+
+double LatenessHistogram::quantile_us(double q) const {
+  if (total == 0) return 0.0;
+  const auto needed = static_cast<std::uint64_t>(q * static_cast<double>(total) + 0.5);
+  std::uint64_t seen = 0;
+  for (std::size_t i = 0; i < kBins; ++i) {
+    seen += count[i];
+    if (seen >= needed && seen > 0) return static_cast<double>(i + 1);
+  }
+  return static_cast<double>(kBins);
+}
+
 RtLoop::RtLoop(RtLoopOptions options) : options_(options) {}
 
 namespace {
+
 timespec to_timespec(std::int64_t ns) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(ns / 1000000000);
   ts.tv_nsec = static_cast<long>(ns % 1000000000);
   return ts;
 }
+
+// Stochastic estimate of the q-quantile of a stream (Robbins-Monro): step up
+// by q*eta when a sample lies above the estimate, down by (1-q)*eta when
+// below; the fixed point has a fraction q of samples below. O(1), no memory.
+class QuantileTracker {
+ public:
+  QuantileTracker(double q, double eta_ns, double initial_ns) : q_(q), eta_(eta_ns), est_(initial_ns) {}
+  void add(double x_ns) { est_ += x_ns > est_ ? q_ * eta_ : -(1.0 - q_) * eta_; }
+  double value_ns() const { return est_; }
+
+ private:
+  double q_, eta_, est_;
+};
+
 }  // namespace
 
 RtLoopStats RtLoop::run(const std::function<bool(std::uint64_t)>& tick) {
@@ -38,9 +71,16 @@ RtLoopStats RtLoop::run(const std::function<bool(std::uint64_t)>& tick) {
     if (!st.memory_locked) st.note += std::string("mlockall refused (") + std::strerror(errno) + "); ";
     if (!st.note.empty()) st.note += "running with normal scheduling: expect jitter";
   }
-  const std::int64_t period_ns = static_cast<std::int64_t>(options_.period_s * 1e9);
-  const std::int64_t spin_ns = static_cast<std::int64_t>(options_.spin_us * 1e3);
-  std::int64_t deadline = bridge::monotonic_ns() + period_ns;
+  const auto period_ns = static_cast<std::int64_t>(options_.period_s * 1e9);
+  const double min_margin_ns = options_.min_spin_us * 1e3;
+  const double max_margin_ns = std::min(options_.max_spin_us * 1e3, 0.5 * static_cast<double>(period_ns));
+  const double guard_ns = options_.guard_us * 1e3;
+  // The estimate moves ~1 us per outlier: converges within a few hundred ms.
+  QuantileTracker overshoot_p99(0.99, 1000.0, min_margin_ns);
+  double margin_ns = min_margin_ns;
+  std::int64_t spin_total_ns = 0;
+  const std::int64_t start = bridge::monotonic_ns();
+  std::int64_t deadline = start + period_ns;
   std::uint64_t pending_overruns = 0;
   for (;;) {
     if (!tick(pending_overruns)) break;
@@ -54,18 +94,27 @@ RtLoopStats RtLoop::run(const std::function<bool(std::uint64_t)>& tick) {
       st.overruns += pending_overruns;
       deadline += missed * period_ns;
     }
-    // Sleep to just before the deadline, then spin the remainder (bounded).
-    const std::int64_t wake = deadline - spin_ns;
+    const auto wake = deadline - static_cast<std::int64_t>(margin_ns);
     if (wake > bridge::monotonic_ns()) {
       const timespec ts = to_timespec(wake);
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
       }
+      const std::int64_t woke = bridge::monotonic_ns();
+      overshoot_p99.add(static_cast<double>(woke - wake));
+      margin_ns = std::clamp(overshoot_p99.value_ns() + guard_ns, min_margin_ns, max_margin_ns);
     }
+    const std::int64_t spin_from = bridge::monotonic_ns();
     while (bridge::monotonic_ns() < deadline) bridge::cpu_relax();
-    const double late_us = static_cast<double>(bridge::monotonic_ns() - deadline) * 1e-3;
+    const std::int64_t started = bridge::monotonic_ns();
+    if (started > spin_from) spin_total_ns += std::min(started, deadline) - std::min(spin_from, deadline);
+    const double late_us = static_cast<double>(started - deadline) * 1e-3;
+    st.lateness.add(late_us);
     if (late_us > st.max_lateness_us) st.max_lateness_us = late_us;
     deadline += period_ns;
   }
+  const std::int64_t elapsed = bridge::monotonic_ns() - start;
+  st.final_margin_us = margin_ns * 1e-3;
+  st.spin_fraction = elapsed > 0 ? static_cast<double>(spin_total_ns) / static_cast<double>(elapsed) : 0.0;
   if (st.fifo_granted) pthread_setschedparam(pthread_self(), old_policy, &old_param);
   if (st.memory_locked) munlockall();
   return st;

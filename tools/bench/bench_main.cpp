@@ -74,6 +74,8 @@ void print_table(const nlohmann::json& j) {
   row("rt_loop_p99_wakeup_us", "<= 20 with FIFO", "us");
   row("rt_loop_p999_wakeup_us", "", "us");
   row("rt_loop_max_wakeup_us", "", "us");
+  row("rt_loop_wake_margin_us", "", "us");
+  row("rt_loop_spin_cpu_fraction", "", "");
   if (j.contains("rt_loop_fifo_granted")) {
     std::printf("  %-34s %12s\n", "rt_loop_fifo_granted", j["rt_loop_fifo_granted"].get<bool>() ? "yes" : "no");
   }
