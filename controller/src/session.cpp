@@ -213,6 +213,7 @@ bool ControllerSession::write_commands(std::uint32_t ack_frame) noexcept {
     client_.write(OffsetId::kSpacsSplitEnable, 0.0);
   }
   client_.write(OffsetId::kSpacsControllerStep, static_cast<double>(steps_ & 0xFFFFFFFFu));
+  client_.write(OffsetId::kSpacsTrackingError, tracking_error_rad());
   if (options_.lockstep) client_.write(OffsetId::kSpacsLockstepAck, static_cast<double>(ack_frame));
   const Status s = client_.process();
   if (s != Status::kOk) {
@@ -373,6 +374,16 @@ ControllerSession::Result ControllerSession::tick() noexcept {
     return handle_frame(false) == Result::kFailed ? Result::kFailed : Result::kIdle;
   }
   return handle_frame(fresh);
+}
+
+double ControllerSession::tracking_error_rad() const noexcept {
+  // What progress displays show: the attitude error where the law tracks an
+  // attitude, else the error of the (alpha, beta, phi) the middle loop
+  // commands (the practical strategy).
+  const Telemetry& t = out_.telemetry;
+  if (t.attitude_tracked) return t.attitude_error_rad.norm();
+  const Eigen::Vector3d sensed(state_.alpha_rad, state_.beta_rad, state_.euler_rad(0));
+  return started_ && !t.aero_ref_rad.isZero() ? (t.aero_ref_rad - sensed).norm() : 0.0;
 }
 
 void ControllerSession::write_telemetry() noexcept {

@@ -90,6 +90,29 @@ TEST(ControllerSession, LockstepAcksEachFrameAndRefreshesTheDisconnectOnSimTime)
   EXPECT_NEAR(session.sim_time_s(), 5.0, 1e-9);
 }
 
+TEST(ControllerSession, PublishesTheTrackingErrorForProgressDisplays) {
+  const std::string uri = testing::unique_local_uri("tracking");
+  ScriptedPlant plant(uri);
+  auto ctl = controller_client(uri);
+  const ControllerScenario sc = load_scenario(std::string("herbst-case2"));
+  SessionOptions opt;
+  opt.lockstep = true;
+  ControllerSession session(sc, opt, *ctl);
+  double largest = 0.0;
+  for (std::uint32_t frame = 1; frame <= 400; ++frame) {
+    plant.publish(frame, 0.001 * (frame - 1));
+    ASSERT_EQ(session.poll(), ControllerSession::Result::kStepped) << session.failure();
+    const Telemetry& t = session.last_output().telemetry;
+    ASSERT_TRUE(t.attitude_tracked);
+    // 0x66F4 is an F32: the norm of the law's own attitude error, rounded.
+    const double expected = static_cast<double>(static_cast<float>(t.attitude_error_rad.norm()));
+    ASSERT_EQ(plant.read(OffsetId::kSpacsTrackingError), expected) << "frame " << frame;
+    largest = std::max(largest, expected);
+  }
+  // The scripted plant never moves, so the reference walks away from it.
+  EXPECT_GT(largest, 1e-4);
+}
+
 TEST(ControllerSession, RealtimeFailsafeHoldsThenStopsNamingTheCause) {
   const std::string uri = testing::unique_local_uri("failsafe");
   ScriptedPlant plant(uri);

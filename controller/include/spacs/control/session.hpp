@@ -111,6 +111,7 @@ class ControllerSession {
   bool read_frame() noexcept;
   bool write_commands(std::uint32_t ack_frame) noexcept;
   void write_telemetry() noexcept;
+  double tracking_error_rad() const noexcept;  // for 0x66F4
   void fail(const char* what) noexcept;
   void fail_status(const char* what, bridge::Status s) noexcept;
   void report(int level, const char* message) noexcept;
