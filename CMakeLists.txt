@@ -66,7 +66,13 @@ set(SPACS_SOURCE_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(offsets)
 add_subdirectory(bridge)
-if(NOT WIN32)
+if(WIN32)
+  # Windows: the aircraft model library and the controller (spacs-controller.exe
+  # flies a real FSUIPC, or the Linux plant through spacs-winhost); the plant's
+  # sim loop and the tools stay Linux-only.
+  add_subdirectory(plant_emulator)
+  add_subdirectory(controller)
+else()
   foreach(layer plant_emulator controller tools)
     if(layer STREQUAL "tools" AND NOT SPACS_BUILD_TOOLS)
       continue()

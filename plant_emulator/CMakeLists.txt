@@ -31,6 +31,12 @@ target_compile_features(spacs_plant PUBLIC cxx_std_20)
 target_compile_definitions(spacs_plant PRIVATE SPACS_SOURCE_DIR="${SPACS_SOURCE_DATA_DIR}")
 spacs_target_warnings(spacs_plant)
 
+if(WIN32)
+  # The Windows build carries the model library only (the controller's design model).
+  install(TARGETS spacs_plant EXPORT spacsTargets)
+  return()
+endif()
+
 add_library(spacs_plant_sim
   src/disturbances.cpp
   src/pilot.cpp

@@ -11,8 +11,11 @@
 //     result other than 1 is FSUIPC_ERR_DATA.
 //
 // Reads are 64-bit records (id 4), as the 64-bit SDK sends them. Real FSUIPC
-// has no lockstep doorbells: wait_doorbell polls the word every millisecond
-// (a spacs-winhost forwarding to a Linux bridge answers it).
+// has no lockstep doorbells: wait_doorbell polls the word, back to back (with
+// a yield) for the first 2 ms, then every millisecond, so a lockstep partner
+// that answers quickly is not held to the 1 ms Sleep grid while an idle wait
+// does not flood the host's message loop (a spacs-winhost forwarding to a
+// Linux bridge answers it).
 #include "spacs/bridge/win32_transport.hpp"
 
 #if defined(_WIN32)
@@ -23,6 +26,7 @@
 #include <cstring>
 
 #include "spacs/bridge/batch.hpp"
+#include "spacs/bridge/handoff.hpp"
 
 namespace spacs::bridge {
 namespace {
@@ -89,7 +93,10 @@ class Win32Connection final : public Connection {
   Status wait_doorbell(std::uint16_t address, std::uint32_t last_seen, std::chrono::nanoseconds timeout,
                        std::uint32_t& now_value) noexcept override {
     if (doorbell_index(address) < 0) return Status::kData;
-    const ULONGLONG deadline = GetTickCount64() + static_cast<ULONGLONG>(timeout.count() / 1'000'000);
+    // GetTickCount64 ticks in ~16 ms steps: the monotonic clock (QPC) instead.
+    const std::int64_t start = monotonic_ns();
+    const std::int64_t deadline = start + timeout.count();
+    constexpr std::int64_t kBusyPollNs = 2'000'000;
     std::array<std::byte, 64> storage{};
     for (;;) {
       BatchWriter writer(storage);
@@ -98,8 +105,13 @@ class Win32Connection final : public Connection {
       if (Status s = transact(writer.finish()); s != Status::kOk) return s;
       std::memcpy(&now_value, storage.data() + at, 4);
       if (now_value != last_seen) return Status::kOk;
-      if (GetTickCount64() >= deadline) return Status::kTimeout;
-      Sleep(1);
+      const std::int64_t now = monotonic_ns();
+      if (now >= deadline) return Status::kTimeout;
+      if (now - start < kBusyPollNs) {
+        SwitchToThread();
+      } else {
+        Sleep(1);
+      }
     }
   }
 

@@ -1,9 +1,13 @@
 #include "spacs/control/rt_loop.hpp"
 
+#ifdef _WIN32
+#include <windows.h>
+#else
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
+#endif
 
 #include <algorithm>
 #include <cerrno>
@@ -34,12 +38,79 @@ RtLoop::RtLoop(RtLoopOptions options) : options_(options) {}
 
 namespace {
 
-timespec to_timespec(std::int64_t ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(ns / 1000000000);
-  ts.tv_nsec = static_cast<long>(ns % 1000000000);
-  return ts;
-}
+// The platform's part: real-time scheduling and an absolute-deadline sleep
+// on the clock bridge::monotonic_ns() reads.
+#ifdef _WIN32
+// Windows: THREAD_PRIORITY_TIME_CRITICAL, and a high-resolution waitable
+// timer (Windows 10 1803+) for the sleep; without one, a yielding spin.
+class PlatformClock {
+ public:
+  void enter_realtime(const RtLoopOptions& o, RtLoopStats& st) {
+    thread_ = GetCurrentThread();
+    old_priority_ = GetThreadPriority(thread_);
+    if (o.try_realtime) {
+      st.fifo_granted = SetThreadPriority(thread_, THREAD_PRIORITY_TIME_CRITICAL) != 0;
+      if (!st.fifo_granted) st.note += "THREAD_PRIORITY_TIME_CRITICAL not granted; ";
+    }
+    constexpr DWORD kHighResolution = 0x00000002;  // CREATE_WAITABLE_TIMER_HIGH_RESOLUTION
+    timer_ = CreateWaitableTimerExW(nullptr, nullptr, kHighResolution, TIMER_ALL_ACCESS);
+    if (timer_ == nullptr) st.note += "no high-resolution waitable timer: the loop spins (yielding) between ticks; ";
+  }
+  void leave_realtime(const RtLoopStats& st) {
+    if (st.fifo_granted) SetThreadPriority(thread_, old_priority_);
+    if (timer_ != nullptr) CloseHandle(timer_);
+  }
+  void sleep_until(std::int64_t wake_ns) {
+    const std::int64_t remaining = wake_ns - bridge::monotonic_ns();
+    if (remaining <= 0) return;
+    if (timer_ != nullptr) {
+      LARGE_INTEGER due;
+      due.QuadPart = -(remaining / 100);  // relative, in 100 ns units
+      if (SetWaitableTimerEx(timer_, &due, 0, nullptr, nullptr, nullptr, 0) != 0) {
+        WaitForSingleObject(timer_, INFINITE);
+        return;
+      }
+    }
+    while (bridge::monotonic_ns() < wake_ns) SwitchToThread();
+  }
+
+ private:
+  HANDLE thread_ = nullptr;
+  HANDLE timer_ = nullptr;
+  int old_priority_ = THREAD_PRIORITY_NORMAL;
+};
+#else
+// Linux: SCHED_FIFO and mlockall, clock_nanosleep(TIMER_ABSTIME) on CLOCK_MONOTONIC.
+class PlatformClock {
+ public:
+  void enter_realtime(const RtLoopOptions& o, RtLoopStats& st) {
+    pthread_getschedparam(pthread_self(), &old_policy_, &old_param_);
+    if (!o.try_realtime) return;
+    sched_param p{};
+    p.sched_priority = o.fifo_priority;
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+    st.fifo_granted = rc == 0;
+    if (rc != 0) st.note += std::string("SCHED_FIFO not granted (") + std::strerror(rc) + "); ";
+    st.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+    if (!st.memory_locked) st.note += std::string("mlockall refused (") + std::strerror(errno) + "); ";
+  }
+  void leave_realtime(const RtLoopStats& st) {
+    if (st.fifo_granted) pthread_setschedparam(pthread_self(), old_policy_, &old_param_);
+    if (st.memory_locked) munlockall();
+  }
+  static void sleep_until(std::int64_t wake_ns) {
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(wake_ns / 1000000000);
+    ts.tv_nsec = static_cast<long>(wake_ns % 1000000000);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+  }
+
+ private:
+  int old_policy_ = SCHED_OTHER;
+  sched_param old_param_{};
+};
+#endif
 
 // Stochastic estimate of the q-quantile of a stream (Robbins-Monro): step up
 // by q*eta when a sample lies above the estimate, down by (1-q)*eta when
@@ -58,19 +129,9 @@ class QuantileTracker {
 
 RtLoopStats RtLoop::run(const std::function<bool(std::uint64_t)>& tick) {
   RtLoopStats st;
-  int old_policy = SCHED_OTHER;
-  sched_param old_param{};
-  pthread_getschedparam(pthread_self(), &old_policy, &old_param);
-  if (options_.try_realtime) {
-    sched_param p{};
-    p.sched_priority = options_.fifo_priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
-    st.fifo_granted = rc == 0;
-    if (rc != 0) st.note += std::string("SCHED_FIFO not granted (") + std::strerror(rc) + "); ";
-    st.memory_locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
-    if (!st.memory_locked) st.note += std::string("mlockall refused (") + std::strerror(errno) + "); ";
-    if (!st.note.empty()) st.note += "running with normal scheduling: expect jitter";
-  }
+  PlatformClock platform;
+  platform.enter_realtime(options_, st);
+  if (!st.note.empty()) st.note += "expect jitter";
   const auto period_ns = static_cast<std::int64_t>(options_.period_s * 1e9);
   const double min_margin_ns = options_.min_spin_us * 1e3;
   const double max_margin_ns = std::min(options_.max_spin_us * 1e3, 0.5 * static_cast<double>(period_ns));
@@ -96,9 +157,7 @@ RtLoopStats RtLoop::run(const std::function<bool(std::uint64_t)>& tick) {
     }
     const auto wake = deadline - static_cast<std::int64_t>(margin_ns);
     if (wake > bridge::monotonic_ns()) {
-      const timespec ts = to_timespec(wake);
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-      }
+      platform.sleep_until(wake);
       const std::int64_t woke = bridge::monotonic_ns();
       overshoot_p99.add(static_cast<double>(woke - wake));
       margin_ns = std::clamp(overshoot_p99.value_ns() + guard_ns, min_margin_ns, max_margin_ns);
@@ -115,8 +174,7 @@ RtLoopStats RtLoop::run(const std::function<bool(std::uint64_t)>& tick) {
   const std::int64_t elapsed = bridge::monotonic_ns() - start;
   st.final_margin_us = margin_ns * 1e-3;
   st.spin_fraction = elapsed > 0 ? static_cast<double>(spin_total_ns) / static_cast<double>(elapsed) : 0.0;
-  if (st.fifo_granted) pthread_setschedparam(pthread_self(), old_policy, &old_param);
-  if (st.memory_locked) munlockall();
+  platform.leave_realtime(st);
   return st;
 }
 

@@ -124,7 +124,7 @@ ControllerSession::ControllerSession(const ControllerScenario& scenario, const S
   if (options_.seed) ms.seed = *options_.seed;
   metrics_ = std::make_unique<MetricsAccumulator>(ms);
   if (!options_.telemetry_file.empty()) {
-    telemetry_ = std::fopen(options_.telemetry_file.c_str(), "w");
+    telemetry_ = std::fopen(options_.telemetry_file.string().c_str(), "w");
     if (!telemetry_) throw std::runtime_error(options_.telemetry_file.string() + ": cannot open the telemetry file");
     telemetry_buffer_ = std::make_unique<char[]>(1 << 20);
     std::setvbuf(telemetry_, telemetry_buffer_.get(), _IOFBF, 1 << 20);

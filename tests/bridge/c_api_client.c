@@ -4,12 +4,31 @@
  *   c_api_client write VALUE   writes VALUE (hex DWORD) to 0x4000 and closes
  *   c_api_client read VALUE    exits 0 when 0x4000 holds VALUE
  *   c_api_client nohost        Open must fail with FSUIPC_ERR_NOFS
+ *   c_api_client roundtrips N  N one-read batches; prints the mean round trip in us
  * The host comes from SPACS_FSUIPC. Exit 0 on success, 1 with a message otherwise. */
 #include "FSUIPC_User.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _WIN32
+#include <windows.h>
+#else
+#include <time.h>
+#endif
+
+static double now_us(void) {
+#ifdef _WIN32
+  LARGE_INTEGER f, t;
+  QueryPerformanceFrequency(&f);
+  QueryPerformanceCounter(&t);
+  return (double)t.QuadPart * 1e6 / (double)f.QuadPart;
+#else
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec * 1e-3;
+#endif
+}
 
 static int fail(const char *what, DWORD result) {
   fprintf(stderr, "c_api_client: %s (result %u)\n", what, (unsigned)result);
@@ -76,6 +95,18 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (argc < 3) return fail("missing VALUE", 0);
+  if (strcmp(argv[1], "roundtrips") == 0) {
+    long n = strtol(argv[2], NULL, 10), i;
+    double start;
+    if (n <= 0 || open_checked() != 0) return fail("roundtrips needs N > 0 and a host", 0);
+    start = now_us();
+    for (i = 0; i < n; ++i) {
+      if (!FSUIPC_Read(0x3304, 4, &value, &result) || !FSUIPC_Process(&result)) return fail("read failed", result);
+    }
+    printf("%ld round trips, mean %.1f us\n", n, (now_us() - start) / (double)n);
+    FSUIPC_Close();
+    return 0;
+  }
   expected = (DWORD)strtoul(argv[2], NULL, 16);
   if (open_checked() != 0) return 1;
   if (strcmp(argv[1], "write") == 0) {

@@ -6,7 +6,12 @@
 #   2. spacs-winhost --upstream: a Windows client and a Linux client share the
 #      Linux spacs-bridge's offset space over tcp;
 #   3. spacs-winhost --relay-listen: a Linux client reaches the "real" FSUIPC
-#      of the Windows side (here the first spacs-winhost) over tcp.
+#      of the Windows side (here the first spacs-winhost) over tcp;
+#   4. the same controller source, built for Windows, flies the Linux plant
+#      through the real FSUIPC window-message protocol: spacs-controller.exe
+#      --fsuipc win32 -> spacs-winhost.exe --upstream tcp -> spacs-bridge <-
+#      spacs-plant (lockstep), and its metrics.json must equal the Linux
+#      build's on the same scenario and seed.
 # usage: run_wine_tests.sh MINGW_BIN_DIR LINUX_BIN_DIR
 set -euo pipefail
 win=$1 linux=$2
@@ -71,4 +76,43 @@ SPACS_FSUIPC="shm://$instance" "$linux/c_api_client" read 0xFEEDBEEF
 SPACS_FSUIPC="shm://$instance" "$linux/c_api_client" write 0x0BADF00D
 $wine "$win/c_api_client.exe" read 0x0BADF00D
 $wine "$win/c_api_client.exe" errors
+$wine "$win/c_api_client.exe" roundtrips 500
+
+step "4. spacs-controller.exe flies the Linux plant through spacs-winhost --upstream"
+# A 4 s herbst-case1 (a win32 round trip under Wine costs ~0.7 ms here, three
+# per frame): long enough for the guidance to turn and the bounds to matter.
+scenario="$WINEPREFIX/herbst-short.json"
+/usr/bin/python3 - "$(dirname "$0")/../../controller/scenarios/herbst-case1.json" "$scenario" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1])); s["duration_s"] = 4.0
+json.dump(s, open(sys.argv[2], "w"), indent=1)
+PY
+fly() {  # fly NAME CONTROLLER... : plant on the Linux bridge, then the given controller
+  local name=$1; shift
+  "$linux/spacs-plant" --aircraft su30mka --fsuipc "shm://$instance" --mode lockstep --scenario "$scenario" \
+    --seed 1 > "$WINEPREFIX/plant-$name.log" 2>&1 &
+  local plant_pid=$!
+  "$@" --scenario "$scenario" --lockstep --seed 1 --metrics "$WINEPREFIX/metrics-$name.json" \
+    > "$WINEPREFIX/controller-$name.log" 2>&1 || { cat "$WINEPREFIX/controller-$name.log"; return 1; }
+  wait "$plant_pid" || { cat "$WINEPREFIX/plant-$name.log"; return 1; }
+  tail -1 "$WINEPREFIX/controller-$name.log"
+}
+start=$(date +%s.%N)
+fly windows $wine "$win/spacs-controller.exe" --fsuipc win32
+echo "  Windows controller under Wine: $(/usr/bin/python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" "$start" "$(date +%s.%N)") s wall"
+fly linux "$linux/spacs-controller" --fsuipc "shm://$instance"
+/usr/bin/python3 - "$WINEPREFIX/metrics-linux.json" "$WINEPREFIX/metrics-windows.json" <<'PY'
+import json, math, sys
+linux, windows = (json.load(open(p)) for p in sys.argv[1:3])
+assert linux["passed"] and windows["passed"], "bounds not met"
+bad, same = [], 0
+for k, a in linux.items():
+    b = windows.get(k)
+    if a == b: same += 1; continue
+    # Different C runtimes (glibc, mingw-w64) may round a libm result differently.
+    if isinstance(a, float) and isinstance(b, float) and math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-9): continue
+    bad.append(f"{k}: linux {a} windows {b}")
+assert not bad, "metrics differ: " + "; ".join(bad)
+print(f"  metrics.json: {same} of {len(linux)} keys identical, the rest within 1e-6")
+PY
 step "all passed"
