@@ -15,6 +15,7 @@ add_library(spacs_bridge
   src/recorder.cpp
   src/replay_transport.cpp
   src/sha256.cpp
+  src/tolerance.cpp
   src/tcp_protocol.cpp
   src/tcp_socket.cpp
   src/tcp_transport.cpp

@@ -74,11 +74,7 @@ ReplayConnection::ReplayConnection(const std::string& path, ClientRole role,
                                                           : "named '" + options.client_name + "'") +
                              " (recorded clients: " + (known.empty() ? "none" : known) + ")");
   }
-  for (const auto& [name, tolerance] : options.tolerance_si) {
-    const offsets::OffsetEntry* e = offsets::find(name);
-    if (e == nullptr) throw std::runtime_error("unknown offset '" + name + "' in a replay tolerance");
-    tolerance_by_address_[e->address] = tolerance;
-  }
+  tolerances_ = options.tolerances;
   report_.recorded_batches = batches_.size();
 }
 
@@ -97,13 +93,12 @@ bool ReplayConnection::within_tolerance(std::uint32_t offset, const std::byte* r
   if (e != nullptr && e->size == size && e->is_numeric()) {
     const double a = offsets::decode(*e, recorded);
     const double b = offsets::decode(*e, replayed);
-    const auto t = tolerance_by_address_.find(e->address);
-    const double tolerance = t == tolerance_by_address_.end() ? 0.0 : t->second;
-    if (tolerance > 0 && std::abs(a - b) <= tolerance) return true;
-    char text[160];
-    std::snprintf(text, sizeof text, "%s: recorded %.9g %s, replayed %.9g %s (tolerance %g)",
+    const Tolerance& tolerance = tolerances_.for_entry(*e);
+    if (tolerance.admits(*e, a, b)) return true;
+    char text[200];
+    std::snprintf(text, sizeof text, "%s: recorded %.9g %s, replayed %.9g %s (tolerance %s)",
                   std::string(e->name).c_str(), a, std::string(e->si_unit).c_str(), b,
-                  std::string(e->si_unit).c_str(), tolerance);
+                  std::string(e->si_unit).c_str(), tolerance.describe().c_str());
     what = text;
     return false;
   }

@@ -344,14 +344,10 @@ ControllerSession::Result ControllerSession::wait_for_frame(std::chrono::nanosec
       fail(failure_buf_);
       return Result::kFailed;
     }
-    // The host may be gone while nobody rings: a cheap batch tells.
-    client_.read(OffsetId::kSpacsHostHeartbeat, raw_.frame);
-    const Status ps = client_.process();
-    if (ps != Status::kOk) {
-      fail_status("bridge lost", ps);
-      return Result::kFailed;
-    }
-    raw_.frame = last_frame_;
+    // No probe batch here: every transport's wait_doorbell reports a dead
+    // host itself (kSendMsg and friends, Connection's contract), and a batch
+    // issued on a wall-clock timeout would make the recorded log depend on
+    // pauses and pacing (tests/replay/pacing_test.sh: the same log at any --speed).
     return Result::kIdle;
   }
   if (s != Status::kOk) {

@@ -112,7 +112,7 @@ TEST_F(ReplayTest, ChangedGainIsReportedAtTheElevatorInput) {
 
 TEST_F(ReplayTest, ToleranceAbsorbsSmallDifferences) {
   ReplayOptions options;
-  options.tolerance_si["elevator_input"] = 0.05;  // |dgain * theta| <= 0.1 * 0.3 = 0.03
+  options.tolerances.set("elevator_input", {0.05, 0.0});  // |dgain * theta| <= 0.1 * 0.3 = 0.03
   EXPECT_TRUE(replay_controller(-2.1, options).reproduced());
 }
 

@@ -72,21 +72,4 @@ std::string format_value(const DecodedValue& v) {
   return v.bytes.size() > 32 ? text + "..." : text;
 }
 
-std::map<std::string, double> parse_tolerances(const std::vector<std::string>& specs) {
-  std::map<std::string, double> out;
-  for (const std::string& spec : specs) {
-    const auto eq = spec.find('=');
-    const std::string name = spec.substr(0, eq);
-    if (eq == std::string::npos || offsets::find(name) == nullptr) {
-      throw std::runtime_error("bad tolerance '" + spec + "': expected CATALOG_NAME=VALUE (SI units)");
-    }
-    try {
-      out[name] = std::stod(spec.substr(eq + 1));
-    } catch (const std::exception&) {
-      throw std::runtime_error("bad tolerance '" + spec + "': the value is not a number");
-    }
-  }
-  return out;
-}
-
 }  // namespace spacs::tools

@@ -31,7 +31,5 @@ std::vector<DecodedValue> decode_batch(std::span<const std::byte> batch);
 // "read  0x0578 pitch = 0.0523599 rad (raw -35791394)".
 std::string format_value(const DecodedValue& value);
 
-// Parses NAME=VALUE tolerances (SI) for catalog entries; throws std::runtime_error naming the bad one.
-std::map<std::string, double> parse_tolerances(const std::vector<std::string>& specs);
 
 }  // namespace spacs::tools

@@ -1,4 +1,4 @@
-// spacs log diff A B [--tolerance NAME=VALUE ...]: compares two offset logs
+// spacs log diff A B [--tolerance NAME=ABS|NAME=REL%|NAME=Nlsb ...]: compares two offset logs
 // client by client, batch by batch, value by value (SI units through the
 // catalog); wall-clock times are ignored. Exit 0 when equal within the
 // tolerances, 1 when they differ, 2 for bad input.
@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "log_decoding.hpp"
 #include "spacs/bridge/offset_log.hpp"
+#include "spacs/bridge/tolerance.hpp"
 
 namespace spacs::tools {
 namespace {
@@ -51,11 +52,11 @@ struct OffsetDifference {
 };
 
 int log_diff(const std::string& a_path, const std::string& b_path, const std::vector<std::string>& tolerance_specs) {
-  std::map<std::string, double> tolerance;
+  bridge::ToleranceSet tolerance;
   std::map<std::string, ClientBatches> a, b;
   std::string a_meta, b_meta;
   try {
-    tolerance = parse_tolerances(tolerance_specs);
+    tolerance = bridge::ToleranceSet::parse(tolerance_specs);
     a = load(a_path, a_meta);
     b = load(b_path, b_meta);
   } catch (const std::exception& e) {
@@ -101,8 +102,7 @@ int log_diff(const std::string& a_path, const std::string& b_path, const std::ve
         bool within = false;
         if (x.entry != nullptr && x.entry->is_numeric()) {
           delta = std::abs(x.si - y.si);
-          auto t = tolerance.find(key);
-          within = t != tolerance.end() && delta <= t->second;
+          within = tolerance.for_entry(*x.entry).admits(*x.entry, x.si, y.si);
         }
         if (within) continue;
         OffsetDifference& d = by_offset[key];
@@ -145,7 +145,7 @@ void add_log_diff_command(CLI::App& log_cmd, Action& action) {
   auto tolerances = std::make_shared<std::vector<std::string>>();
   diff->add_option("A", *a, "first log")->required();
   diff->add_option("B", *b, "second log")->required();
-  diff->add_option("--tolerance", *tolerances, "NAME=VALUE: allowed |A-B| in SI units for a catalog offset");
+  diff->add_option("--tolerance", *tolerances, "NAME=ABS (SI units), NAME=REL% or NAME=Nlsb for a catalog offset, NAME * for every offset without its own");
   diff->callback([&action, a, b, tolerances] { action = [=] { return log_diff(*a, *b, *tolerances); }; });
 }
 

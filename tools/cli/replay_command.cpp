@@ -4,11 +4,16 @@
 // a fresh controller session (--controller), or a fresh simulator (--plant),
 // through the replay:FILE transport: it is served the recorded replies, and
 // every batch it issues is compared with the recorded one (ReplayConnection).
-// Needs nothing but the log (and the scenario and aircraft files it names).
+// Needs nothing but the log: the header embeds the scenario's text; the
+// aircraft is the installed data file of that name (its recorded SHA-256 tells
+// when it has changed since).
 // Exit 0 when it reproduces the recording, 1 with a readable difference
 // otherwise, 2 for a bad or damaged log.
+#include <stdlib.h>
+
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -17,11 +22,13 @@
 
 #include "commands.hpp"
 #include "log_decoding.hpp"
+#include "run_support.hpp"
 #include "spacs/bridge/client.hpp"
 #include "spacs/bridge/replay_transport.hpp"
 #include "spacs/control/scenario.hpp"
 #include "spacs/control/session.hpp"
 #include "spacs/plant/aircraft_model.hpp"
+#include "spacs/plant/data_paths.hpp"
 #include "spacs/plant/scenario.hpp"
 #include "spacs/plant/simulator.hpp"
 
@@ -34,14 +41,54 @@ struct ReplayArgs {
   std::vector<std::string> tolerances;
 };
 
-// Where the recorded run's scenario is: the file named in the header, or the
-// scenario by name when the file has moved (a golden log from another tree).
-std::filesystem::path recorded_scenario(const nlohmann::json& meta) {
-  const std::string file = meta.value("scenario_file", "");
-  if (!file.empty() && std::filesystem::exists(file)) return file;
-  const std::string name = meta.value("scenario", "");
-  if (name.empty()) throw std::runtime_error("the log header names no scenario: it cannot be replayed");
-  return control::scenario_file(name);
+// The recorded run's scenario: the text embedded in the header (a scenario
+// written for one run may be gone), else the file the header names, else the
+// scenario by name (logs from before the text was embedded). The embedded text
+// is written to a temporary file that lives as long as this object.
+class RecordedScenario {
+ public:
+  explicit RecordedScenario(const nlohmann::json& meta) {
+    if (meta.contains("scenario_json") && meta["scenario_json"].is_object()) {
+      char pattern[] = "/tmp/spacs-replay-XXXXXX";
+      if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("cannot create a temporary folder for the scenario");
+      dir_ = pattern;
+      path_ = dir_ / (meta.value("scenario", std::string("scenario")) + ".json");
+      std::ofstream(path_) << meta["scenario_json"].dump(1) << "\n";
+      return;
+    }
+    const std::string file = meta.value("scenario_file", "");
+    if (!file.empty() && std::filesystem::exists(file)) {
+      path_ = file;
+      return;
+    }
+    const std::string name = meta.value("scenario", "");
+    if (name.empty()) throw std::runtime_error("the log header names no scenario: it cannot be replayed");
+    path_ = control::scenario_file(name);
+  }
+  ~RecordedScenario() {
+    std::error_code ignored;
+    if (!dir_.empty()) std::filesystem::remove_all(dir_, ignored);
+  }
+  RecordedScenario(const RecordedScenario&) = delete;
+  RecordedScenario& operator=(const RecordedScenario&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path dir_, path_;
+};
+
+// A plant replay differs when the aircraft data changed since the recording:
+// say so up front, so the difference that follows is not a mystery.
+void note_aircraft_change(const nlohmann::json& meta, const std::string& aircraft) {
+  const std::string recorded = meta.value("aircraft_sha256", "");
+  if (recorded.empty()) return;
+  const std::filesystem::path file = plant::aircraft_file(aircraft);
+  const std::string now = file_sha256_hex(file);
+  if (now != recorded) {
+    std::printf("note: %s has changed since the recording (SHA-256 %.12s..., recorded %.12s...): "
+                "differences below may come from the data, not the code\n",
+                file.string().c_str(), now.c_str(), recorded.c_str());
+  }
 }
 
 int report(const bridge::ReplayReport& r, const char* who) {
@@ -56,7 +103,9 @@ int replay_controller(const std::string& path, const bridge::ReplayOptions& base
   bridge::ReplayConnection& replay = *connection;
   const nlohmann::json meta = nlohmann::json::parse(replay.header().metadata_json, nullptr, false);
   if (meta.is_discarded()) throw std::runtime_error(path + ": the header's metadata is not JSON");
-  const control::ControllerScenario scenario = control::load_scenario(recorded_scenario(meta));
+  const RecordedScenario recorded(meta);
+  const control::ControllerScenario scenario = control::load_scenario(recorded.path());
+  note_aircraft_change(meta, scenario.aircraft);
   bridge::FsuipcClient client(std::move(connection));
   if (client.handshake() != bridge::Status::kOk) throw std::runtime_error(path + ": the recorded Open handshake failed");
   control::SessionOptions session_options;
@@ -83,14 +132,16 @@ int replay_plant(const std::string& path, const bridge::ReplayOptions& base) {
   bridge::ReplayConnection& replay = *connection;
   const nlohmann::json meta = nlohmann::json::parse(replay.header().metadata_json, nullptr, false);
   if (meta.is_discarded()) throw std::runtime_error(path + ": the header's metadata is not JSON");
-  plant::PlantScenario scenario = plant::load_plant_scenario(recorded_scenario(meta));
+  const RecordedScenario recorded(meta);
+  plant::PlantScenario scenario = plant::load_plant_scenario(recorded.path());
   scenario.seed = meta.value("seed", scenario.seed);
   plant::LoadOptions load;
   load.mass_option = scenario.mass_option;
   load.mass_kg = scenario.mass_kg;
   load.xcg = scenario.xcg;
-  const plant::AircraftModel nominal = plant::AircraftModel::load(
-      scenario.aircraft.empty() ? meta.value("aircraft", "su30mka") : scenario.aircraft, load);
+  const std::string aircraft = scenario.aircraft.empty() ? meta.value("aircraft", "su30mka") : scenario.aircraft;
+  note_aircraft_change(meta, aircraft);
+  const plant::AircraftModel nominal = plant::AircraftModel::load(aircraft, load);
   bridge::FsuipcClient client(std::move(connection));
   if (client.handshake() != bridge::Status::kOk) throw std::runtime_error(path + ": the recorded Open handshake failed");
   plant::SimulatorOptions sim_options;
@@ -109,7 +160,7 @@ int replay_plant(const std::string& path, const bridge::ReplayOptions& base) {
 int run_replay(const ReplayArgs& args) {
   bridge::ReplayOptions options;
   try {
-    options.tolerance_si = parse_tolerances(args.tolerances);
+    options.tolerances = bridge::ToleranceSet::parse(args.tolerances);
     if (!args.controller_log.empty()) return replay_controller(args.controller_log, options);
     return replay_plant(args.plant_log, options);
   } catch (const std::exception& e) {
@@ -127,7 +178,8 @@ void add_log_replay_command(CLI::App& log_cmd, Action& action) {
   auto* controller = replay->add_option("--controller", args->controller_log, "log whose controller to replay");
   auto* plant = replay->add_option("--plant", args->plant_log, "log whose plant to replay");
   controller->excludes(plant);
-  replay->add_option("--tolerance", args->tolerances, "NAME=VALUE: allowed difference in SI units for an offset");
+  replay->add_option("--tolerance", args->tolerances,
+                     "NAME=ABS (SI units), NAME=REL% or NAME=Nlsb for a catalog offset, NAME * for every offset without its own");
   replay->callback([&action, args] {
     if (args->controller_log.empty() && args->plant_log.empty()) {
       throw CLI::RequiredError("--controller FILE or --plant FILE");

@@ -263,20 +263,14 @@ int run_scenario(const RunOptions& options) {
   s.strategy = options.strategy.empty() ? s.scenario.strategy : options.strategy;
   s.seed = options.seed.value_or(s.scenario.seed);
   try {
+    s.metadata = recording_metadata({s.scenario.name, s.scenario.aircraft, s.strategy,
+                                     options.in_process ? "in-process" : options.lockstep ? "lockstep" : "realtime",
+                                     s.scenario_file, s.seed, s.scenario.dt_s, s.scenario.duration_s});
     s.dir = make_run_folder(options.out, s.scenario.name);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kBadInput;
   }
-  s.metadata = {{"scenario", s.scenario.name},
-                {"scenario_file", s.scenario_file.string()},
-                {"aircraft", s.scenario.aircraft},
-                {"strategy", s.strategy},
-                {"seed", s.seed},
-                {"step_s", s.scenario.dt_s},
-                {"duration_s", s.scenario.duration_s},
-                {"mode", options.in_process ? "in-process" : options.lockstep ? "lockstep" : "realtime"},
-                {"spacs_version", kSpacsVersion}};
   std::ofstream(s.dir / "run.json") << s.metadata.dump(2) << "\n";
   spdlog::info("{}: {} with {} (seed {}), {}, into {}", s.scenario.name, s.scenario.aircraft, s.strategy, s.seed,
                s.metadata["mode"].get<std::string>(), s.dir.string());

@@ -11,6 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "spacs/bridge/sha256.hpp"
+#include "spacs/plant/data_paths.hpp"
+
 namespace spacs::tools {
 
 namespace fs = std::filesystem;
@@ -50,6 +53,39 @@ fs::path make_run_folder(const std::string& out, const std::string& scenario) {
   return fs::absolute(dir);
 }
 
+std::string file_sha256_hex(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file.string() + ": cannot read");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const bridge::Sha256Digest d =
+      bridge::sha256(std::span(reinterpret_cast<const std::byte*>(bytes.data()), bytes.size()));
+  std::string hex;
+  char two[3];
+  for (std::uint8_t b : d) {
+    std::snprintf(two, sizeof two, "%02x", b);
+    hex += two;
+  }
+  return hex;
+}
+
+nlohmann::json recording_metadata(const RunIdentity& id) {
+  std::ifstream in(id.scenario_file);
+  if (!in) throw std::runtime_error(id.scenario_file.string() + ": cannot read the scenario file");
+  nlohmann::json scenario_json = nlohmann::json::parse(in, nullptr, false);
+  if (scenario_json.is_discarded()) throw std::runtime_error(id.scenario_file.string() + ": not JSON");
+  return {{"scenario", id.scenario},
+          {"scenario_file", id.scenario_file.string()},
+          {"scenario_json", std::move(scenario_json)},
+          {"aircraft", id.aircraft},
+          {"aircraft_sha256", file_sha256_hex(plant::aircraft_file(id.aircraft))},
+          {"strategy", id.strategy},
+          {"seed", id.seed},
+          {"step_s", id.step_s},
+          {"duration_s", id.duration_s},
+          {"mode", id.mode},
+          {"spacs_version", kSpacsVersion}};
+}
+
 namespace {
 nlohmann::json read_json(const fs::path& file) {
   std::ifstream in(file);
@@ -66,9 +102,16 @@ void print_bounds(const fs::path& metrics_json) {
   std::fprintf(stderr, "\n%-28s %14s %12s  %s\n", "bound", "value", "limit", "");
   if (m.contains("bounds") && m["bounds"].is_object()) {
     for (const auto& [name, b] : m["bounds"].items()) {
+      // A metric may be null (no stall, so no recovery time): "n/a", never a crash.
+      auto number = [](const nlohmann::json& v) {
+        char text[32];
+        if (!v.is_number()) return std::string("n/a");
+        std::snprintf(text, sizeof text, "%.4f", v.get<double>());
+        return std::string(text);
+      };
       const bool passed = b.value("passed", false);
-      std::fprintf(stderr, "%-28s %14.4f %12.4f  %s\n", name.c_str(), b.value("value", 0.0), b.value("limit", 0.0),
-                   passed ? "ok" : "MISSED");
+      std::fprintf(stderr, "%-28s %14s %12s  %s\n", name.c_str(), number(b.value("value", nlohmann::json())).c_str(),
+                   number(b.value("limit", nlohmann::json())).c_str(), passed ? "ok" : "MISSED");
     }
   }
   std::fprintf(stderr, "%-28s %14s\n", "diverged", m.value("diverged", false) ? "yes" : "no");

@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace spacs::tools {
 
 inline constexpr const char* kSpacsVersion = "0.1.0";
@@ -27,6 +29,21 @@ void add_run_options(CLI::App& app, RunOptions& options, bool scenario_required 
 // DIR if given (created; refused when it holds a previous run), else a new
 // runs/SCENARIO-YYYYmmdd-HHMMSS folder under the current directory.
 std::filesystem::path make_run_folder(const std::string& out, const std::string& scenario);
+
+// What a recording's header carries so that `spacs log replay` needs nothing
+// but the log: the run's identity, the scenario file's whole text (a scenario
+// written for one run may be gone by the time its log is replayed), and the
+// SHA-256 of the aircraft data file (referenced by name: the aircraft is part
+// of the software under test, so a changed file is a regression to report,
+// and replay names it). Throws when a file cannot be read.
+struct RunIdentity {
+  std::string scenario, aircraft, strategy, mode;
+  std::filesystem::path scenario_file;
+  std::uint64_t seed = 0;
+  double step_s = 0, duration_s = 0;
+};
+nlohmann::json recording_metadata(const RunIdentity& id);
+std::string file_sha256_hex(const std::filesystem::path& file);
 
 // Prints the bounds evaluation of a metrics.json as a table.
 void print_bounds(const std::filesystem::path& metrics_json);

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "spacs/bridge/connection.hpp"
+#include "spacs/bridge/tolerance.hpp"
 #include "spacs/bridge/offset_log.hpp"
 
 namespace spacs::bridge {
@@ -49,9 +50,9 @@ inline constexpr std::size_t kMaxReportedDifferences = 20;
 
 struct ReplayOptions {
   std::string client_name;  // empty: the first client recorded with options.role
-  // Absolute tolerances in SI units per catalog entry name; offsets not named
-  // here (and offsets outside the catalog) must match bit for bit.
-  std::map<std::string, double> tolerance_si;
+  // Per-offset tolerances (tolerance.hpp); offsets without one (and offsets
+  // outside the catalog) must match bit for bit.
+  ToleranceSet tolerances;
 };
 
 class ReplayConnection final : public Connection {
@@ -86,7 +87,7 @@ class ReplayConnection final : public Connection {
   std::vector<std::string> clients_;
   std::vector<RecordedBatch> batches_;
   std::size_t next_ = 0;
-  std::map<std::uint16_t, double> tolerance_by_address_;
+  ToleranceSet tolerances_;
   ReplayReport report_;
   bool current_batch_differs_ = false;
 };
