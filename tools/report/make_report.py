@@ -154,8 +154,11 @@ def plot_trajectory(t):
     ax.set_xlabel("east [m]")
     ax.set_ylabel("north [m]")
     ax.set_zlabel("altitude [m]")
+    ax.scatter([t["east_m"][0]], [t["north_m"][0]], [t["altitude_m"][0]], marker="o", color="C0", label="start")
     ax.legend(loc="best")
     ax.set_title("3D trajectory")
+    # Shrink the box a little: tight bounding boxes clip a 3D plot's z label.
+    ax.set_box_aspect(None, zoom=0.88)
     return fig
 
 
