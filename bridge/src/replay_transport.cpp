@@ -144,6 +144,12 @@ Status ReplayConnection::transact(std::span<std::byte> batch) noexcept {
           std::memset(batch.data() + g.data_pos, 0, g.size);
         }
       } else if (same_shape) {
+        const offsets::OffsetEntry* e = offsets::find_by_address(static_cast<std::uint16_t>(g.offset));
+        if (e != nullptr && e->size == g.size && offsets::describes_host_machine(*e) &&
+            std::memcmp(recorded.bytes.data() + want[i].data_pos, batch.data() + g.data_pos, g.size) != 0) {
+          ++report_.host_specific_differences;
+          continue;
+        }
         std::string what;
         if (!within_tolerance(g.offset, recorded.bytes.data() + want[i].data_pos,
                               batch.data() + g.data_pos, g.size, what)) {
@@ -179,12 +185,17 @@ Status ReplayConnection::wait_doorbell(std::uint16_t address, std::uint32_t last
 
 std::string describe(const ReplayReport& report) {
   std::string text;
+  const std::string host_note =
+      report.host_specific_differences == 0
+          ? std::string()
+          : " (" + std::to_string(report.host_specific_differences) +
+                " writes differ only where the offsets describe the machine, e.g. the AIR file path 0x3C00: not compared)";
   if (report.reproduced()) {
     return "reproduced: " + std::to_string(report.replayed_batches) + " of " +
-           std::to_string(report.recorded_batches) + " recorded batches identical";
+           std::to_string(report.recorded_batches) + " recorded batches identical" + host_note;
   }
   text = "differs: " + std::to_string(report.differing_batches) + " of " +
-         std::to_string(report.replayed_batches) + " replayed batches differ";
+         std::to_string(report.replayed_batches) + " replayed batches differ" + host_note;
   if (report.replayed_batches != report.recorded_batches) {
     text += "; the recording has " + std::to_string(report.recorded_batches) + " batches";
   }

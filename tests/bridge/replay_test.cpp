@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
@@ -23,9 +24,21 @@ constexpr int kFrames = 400;
 constexpr double kDt = 0.01;
 
 // A first-order "plant": theta' = elevator command (normalised), published per frame.
-Status run_plant(FsuipcClient& fs, int frames) {
+// Frame 1 also publishes the aircraft's identity, as spacs-plant does: the
+// title (0x3D00) and the full path of its data file (0x3C00).
+constexpr const char* kRecordedAirFile = "/work/main/plant_emulator/aircraft/su30mka.toml";
+Status run_plant(FsuipcClient& fs, int frames, const char* air_file = kRecordedAirFile,
+                 const char* title = "Sukhoi Su-30MKA") {
   double theta_rad = 0.3;
   for (std::uint32_t k = 1; k <= static_cast<std::uint32_t>(frames); ++k) {
+    if (k == 1) {
+      char text[256] = {};
+      std::strncpy(text, title, sizeof text - 1);
+      fs.write(offsets::entry(OffsetId::kAircraftTitle).address, sizeof text, text);
+      std::memset(text, 0, sizeof text);
+      std::strncpy(text, air_file, sizeof text - 1);
+      fs.write(offsets::entry(OffsetId::kAirFilePath).address, sizeof text, text);
+    }
     fs.write(OffsetId::kPitch, theta_rad);
     fs.write(OffsetId::kSpacsFrameCounter, k);
     fs.write(OffsetId::kSpacsLockstepFrame, k);
@@ -124,6 +137,31 @@ TEST_F(ReplayTest, PlantReplaysAgainstTheRecordedControls) {
   FsuipcClient fs(std::move(connection));
   ASSERT_EQ(run_plant(fs, kFrames), Status::kOk);
   EXPECT_TRUE(replay->report().reproduced()) << describe(replay->report());
+}
+
+ReplayReport replay_plant_with(const std::string& log, const char* air_file, const char* title) {
+  ReplayOptions options;
+  options.client_name = "spacs-plant";
+  auto connection = std::make_unique<ReplayConnection>(log, ClientRole::kSimulator, options);
+  ReplayConnection* replay = connection.get();
+  FsuipcClient fs(std::move(connection));
+  EXPECT_EQ(run_plant(fs, kFrames, air_file, title), Status::kOk);
+  return replay->report();
+}
+
+// A recording made in another checkout (CI's /check/work/main) differs only in
+// the AIR file path: that describes the machine, not the flight.
+TEST_F(ReplayTest, AnotherCheckoutsAirFilePathIsNotADifference) {
+  const ReplayReport moved = replay_plant_with(path_, "/check/work/main/plant_emulator/aircraft/su30mka.toml",
+                                               "Sukhoi Su-30MKA");
+  EXPECT_TRUE(moved.reproduced()) << describe(moved);
+  EXPECT_EQ(moved.host_specific_differences, 1u);
+  EXPECT_NE(describe(moved).find("0x3C00"), std::string::npos) << describe(moved);
+  // The title is the aircraft's identity: a different one is a difference.
+  const ReplayReport retitled = replay_plant_with(path_, kRecordedAirFile, "General Dynamics F-16");
+  EXPECT_FALSE(retitled.reproduced());
+  ASSERT_FALSE(retitled.first_differences.empty());
+  EXPECT_EQ(retitled.first_differences[0].offset, 0x3D00u);
 }
 
 TEST_F(ReplayTest, UnknownClientIsExplained) {

@@ -38,6 +38,9 @@ struct ReplayReport {
   std::uint64_t replayed_batches = 0;  // sent by the fresh process
   std::uint64_t matching_batches = 0;
   std::uint64_t differing_batches = 0;
+  // Writes that differ only in offsets describing the host machine
+  // (offsets::describes_host_machine: the AIR file path) — reported, not failed.
+  std::uint64_t host_specific_differences = 0;
   std::vector<ReplayDifference> first_differences;  // at most kMaxReportedDifferences
   bool exhausted = false;  // every recorded batch was replayed
 

@@ -79,6 +79,14 @@ constexpr std::span<const OffsetEntry> catalog() { return kCatalog; }
 const OffsetEntry* find(std::string_view name);
 const OffsetEntry* find_by_address(std::uint16_t address);
 
+// True for offsets that describe the machine the host runs on rather than the
+// flight (0x3C00, the AIR file's full path): a recording made in another
+// checkout or on another machine differs there and nowhere else, so replay
+// reports such differences without failing on them. Kept out of the row flags
+// on purpose: the flags are part of catalog_identity(), and this is a replay
+// policy, not a change of encoding that should invalidate recorded logs.
+constexpr bool describes_host_machine(const OffsetEntry& e) { return &e == &entry(OffsetId::kAirFilePath); }
+
 // Parses a user's offset designation: a catalog name, or an address written
 // 0x02BC / 02BC (hex, as FSUIPC users write them). nullopt when it is neither.
 std::optional<std::uint16_t> parse_address(std::string_view text);
