@@ -118,11 +118,17 @@ int run_simulator(const RunOptions& o) {
 
   install_signal_handlers();
   const auto wall_start = std::chrono::steady_clock::now();
-  // --speed in lockstep and freerun: never run ahead of speed x real time.
+  // --speed in lockstep and freerun: never run ahead of speed x real time,
+  // counted from when the loop starts moving. In lockstep that is the
+  // controller's first acknowledgement: pacing from before it would let the
+  // flight race (unpaced) through the seconds the controller took to start.
+  auto pace_origin = wall_start;
+  double pace_origin_sim_s = 0.0;
   const auto cap_pace = [&] {
     if (!o.speed || mode == offsets::SimMode::kRealtime) return;
-    std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                   std::chrono::duration<double>(sim.time_s() / *o.speed)));
+    std::this_thread::sleep_until(pace_origin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                    std::chrono::duration<double>(
+                                                        (sim.time_s() - pace_origin_sim_s) / *o.speed)));
   };
   if (sim.start() != StepStatus::kOk) return host_lost(sim, "publishing");
 
@@ -152,6 +158,10 @@ int run_simulator(const RunOptions& o) {
       if (s != bridge::Status::kOk) {
         spdlog::error("lockstep: waiting for frame {}: {}", sim.frame(), bridge::status_name(s));
         return kExitPeerLost;
+      }
+      if (sim.frame() == 1) {
+        pace_origin = std::chrono::steady_clock::now();
+        pace_origin_sim_s = sim.time_s();
       }
       if (sim.step() == StepStatus::kHostLost) return host_lost(sim, "after");
       cap_pace();

@@ -19,7 +19,7 @@ scenario="$(cd "$(dirname "$0")/../.." && pwd)/controller/scenarios/herbst-case1
 work=$(mktemp -d /tmp/spacs-faults-XXXXXX)
 trap 'pkill -KILL -P $$ 2>/dev/null || true; rm -rf "$work"' EXIT
 victims=(spacs-plant spacs-controller spacs-bridge)
-fail() { echo "FAILED round $round ($victim, $mode): $*"; for f in "$dir"/*.log "$dir/spacs.err"; do echo "== $f"; tail -5 "$f"; done; exit 1; }
+fail() { echo "FAILED round $round ($victim, $mode): $*"; for f in "$dir"/*.log "$dir/spacs.err"; do [ -e "$f" ] || continue; echo "== $f"; tail -8 "$f"; done; exit 1; }
 
 for round in $(seq 1 "$rounds"); do
   victim=${victims[$(( (round - 1) % 3 ))]}
@@ -67,6 +67,8 @@ for round in $(seq 1 "$rounds"); do
   for _ in $(seq 200); do grep -qs "strategy" "$dir/controller.log" && break; sleep 0.05; done
   delay_ms=$(( 500 + RANDOM % 2500 ))
   sleep "$(printf '%d.%03d' $((delay_ms / 1000)) $((delay_ms % 1000)))"
+  # A victim already gone was not killed by us: say why it left (its log) instead of a bare `kill` error.
+  for p in $bridge $plant $controller; do kill -0 "$p" 2>/dev/null || fail "a process ended before $victim was killed"; done
   case "$victim" in
     spacs-plant) kill -KILL $plant; wait_exit $controller 3; rc=$code
       [ "$rc" = 3 ] || fail "the controller exited $rc, wanted 3 within 3 s"

@@ -194,6 +194,21 @@ TEST_F(PlantProcessTest, SpeedCapsFreerunAtAMultipleOfRealTime) {
   EXPECT_EQ(read(OffsetId::kSpacsFrameCounter), 1001.0);
 }
 
+// Lockstep --speed paces from the controller's first acknowledgement: a
+// controller that takes 1.5 s to start must still see 1 s of flight take
+// 0.5 s at 2x (paced from the plant's own start, the flight would race
+// through the 1.5 s it had "banked", unpaced, in a few milliseconds).
+TEST_F(PlantProcessTest, LockstepSpeedPacesFromTheFirstAcknowledgement) {
+  const auto before = static_cast<std::uint32_t>(read(OffsetId::kSpacsLockstepFrame));
+  Child p = plant({"--aircraft", "f16", "--mode", "lockstep", "--duration-s", "1.0", "--speed", "2"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a slow controller start
+  const auto start = std::chrono::steady_clock::now();
+  fly_lockstep(*ctl_, before, 1001, 0.001);
+  EXPECT_EQ(wait_exit(p, std::chrono::seconds(20)), 0) << slurp(p.err);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GT(wall, 0.49) << "1 s of sim time at 2x, counted from the first acknowledgement";
+}
+
 TEST_F(PlantProcessTest, RealtimeFollowsTheWallClockAndThePause) {
   const auto start = std::chrono::steady_clock::now();
   Child p = plant({"--aircraft", "su30mka", "--mode", "realtime", "--duration-s", "1.0"});
