@@ -16,6 +16,7 @@ add_library(spacs_bridge
   src/replay_transport.cpp
   src/sha256.cpp
   src/tolerance.cpp
+  src/fault_link.cpp
   src/tcp_protocol.cpp
   src/tcp_socket.cpp
   src/tcp_transport.cpp

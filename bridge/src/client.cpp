@@ -18,10 +18,16 @@ FsuipcClient::Opened FsuipcClient::open(std::string_view uri, const ConnectOptio
     opened.message = std::move(result.message);
     return opened;
   }
-  auto client = std::make_unique<FsuipcClient>(std::move(result.connection));
+  return open(std::move(result.connection), sim_required);
+}
+
+FsuipcClient::Opened FsuipcClient::open(std::unique_ptr<Connection> connection, std::uint32_t sim_required) {
+  Opened opened;
+  const std::string uri = connection->uri();
+  auto client = std::make_unique<FsuipcClient>(std::move(connection));
   opened.status = client->handshake(sim_required);
   if (opened.status != Status::kOk) {
-    opened.message = "FSUIPC Open handshake with " + std::string(uri) + " failed: " +
+    opened.message = "FSUIPC Open handshake with " + uri + " failed: " +
                      std::string(status_name(opened.status)) + " (" +
                      std::string(status_message(opened.status)) + ")";
     return opened;

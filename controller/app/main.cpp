@@ -12,7 +12,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "spacs/bridge/client.hpp"
 #include "spacs/bridge/connection.hpp"
+#include "spacs/bridge/fault_link.hpp"
 #include "spacs/control/rt_loop.hpp"
 #include "spacs/control/session.hpp"
 
@@ -80,11 +82,27 @@ int main(int argc, char** argv) {
 
   bridge::ConnectOptions co;
   co.application_name = "spacs-controller";
-  auto opened = bridge::FsuipcClient::open(uri, co);
+  bridge::OpenResult link = bridge::open_connection(uri, co);
+  if (!link.connection) {
+    spdlog::error("cannot connect to the FSUIPC host {}: {} ({})", uri, link.message, bridge::status_name(link.status));
+    return 3;
+  }
+  // controller.link_faults: the link itself misbehaves on a seeded schedule
+  // (controller/README.md "Link faults"), armed after the Open handshake.
+  bridge::FaultyLink* faults = nullptr;
+  auto opened =
+      bridge::FsuipcClient::open(bridge::with_link_faults(std::move(link.connection), scenario.link_faults, faults));
   if (!opened.client) {
     spdlog::error("cannot connect to the FSUIPC host {}: {} ({})", uri, opened.message,
                   bridge::status_name(opened.status));
     return 3;
+  }
+  if (faults != nullptr) {
+    faults->arm();
+    spdlog::warn("link faults armed: drop {:.3g}, delay {:.3g} ({} ms), duplicate {:.3g}, {} freeze windows, seed {}",
+                 scenario.link_faults.drop_probability, scenario.link_faults.delay_probability,
+                 scenario.link_faults.delay_s * 1e3, scenario.link_faults.duplicate_probability,
+                 scenario.link_faults.freezes.size(), scenario.link_faults.seed);
   }
   std::unique_ptr<control::ControllerSession> session;
   try {
@@ -115,7 +133,14 @@ int main(int argc, char** argv) {
         st.final_margin_us, 100.0 * st.spin_fraction, st.fifo_granted ? "yes" : "no", st.memory_locked ? "yes" : "no");
   }
 
-  const control::MetricsResult m = session->finish();
+  control::MetricsResult m = session->finish();
+  if (faults != nullptr) {
+    const bridge::LinkFaultCounts& c = faults->counts();
+    m.link_faults = c;
+    spdlog::info("link faults: {} batches, {} dropped, {} delayed, {} duplicated, {} answered while frozen; "
+                 "{} link timeouts seen",
+                 c.batches, c.dropped, c.delayed, c.duplicated, c.frozen, m.link_timeouts);
+  }
   const std::string json = control::metrics_json(m);
   if (!metrics_file.empty()) {
     std::ofstream out(metrics_file);

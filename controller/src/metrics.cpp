@@ -128,6 +128,7 @@ std::optional<double> MetricsResult::value(const std::string& n) const {
   if (n == "max_theta_deg") return max_theta_deg;
   if (n == "duration_s") return duration_s;
   if (n == "deadline_overruns") return static_cast<double>(deadline_overruns);
+  if (n == "link_timeouts") return static_cast<double>(link_timeouts);
   return std::nullopt;
 }
 
@@ -203,6 +204,7 @@ MetricsResult MetricsAccumulator::finish(const std::vector<Bound>& bounds) const
   }
   if (ld_samples_ > 0 && std::abs(sum_drag_) > 1e-9) m.lift_to_drag = sum_lift_ / sum_drag_;
   m.deadline_overruns = overruns_;
+  m.link_timeouts = link_timeouts_;
   m.diverged = diverged_;
   m.divergence_reason = reason_;
   m.passed = !diverged_;
@@ -246,6 +248,14 @@ std::string metrics_json(const MetricsResult& m) {
   j["post_stall_recovery_time_s"] = opt(m.post_stall_recovery_time_s);
   j["lift_to_drag"] = opt(m.lift_to_drag);
   j["deadline_overruns"] = m.deadline_overruns;
+  j["link_timeouts"] = m.link_timeouts;
+  if (m.link_faults) {
+    const bridge::LinkFaultCounts& c = *m.link_faults;
+    j["link_faults"] = {{"batches", c.batches},       {"dropped", c.dropped}, {"delayed", c.delayed},
+                        {"duplicated", c.duplicated}, {"frozen", c.frozen}};
+  } else {
+    j["link_faults"] = nullptr;
+  }
   j["diverged"] = m.diverged;
   if (m.diverged) j["divergence_reason"] = m.divergence_reason;
   j["theta_recovery_time_s"] = opt(m.theta_recovery_time_s);

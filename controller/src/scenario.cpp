@@ -273,7 +273,7 @@ ControllerScenario load_scenario(const std::filesystem::path& file) {
   if (!top.has("controller")) top.fail("controller", "missing: the scenario has no controller section");
   Reader c = top.sub("controller");
   c.allow({"strategy", "design_model", "limits", "disconnect_refresh_s", "reference", "gains", "switching", "metrics",
-           "bounds", "excitation"});
+           "bounds", "excitation", "link_faults"});
   s.strategy = c.str("strategy", s.strategy);
   {
     bool known = s.strategy == "switching";
@@ -411,6 +411,32 @@ ControllerScenario load_scenario(const std::filesystem::path& file) {
       p.amplitude = p.axis == ExcitationAxis::kThrottle ? e.num("amplitude", 0.0) : e.num("amplitude_deg", 0.0) * kDeg;
       s.excitation.push_back(p);
     }
+  }
+  if (c.has("link_faults")) {
+    Reader lf = c.sub("link_faults");
+    lf.allow({"seed", "drop_probability", "delay_probability", "delay_ms", "duplicate_probability", "freezes"});
+    bridge::LinkFaultSchedule& q = s.link_faults;
+    q.seed = static_cast<std::uint64_t>(lf.nonneg("seed", static_cast<double>(s.seed)));
+    const auto probability = [&](const char* key) {
+      const double p = lf.nonneg(key, 0.0);
+      if (p > 1.0) lf.fail(key, "a probability must lie in [0, 1], got " + std::to_string(p));
+      return p;
+    };
+    q.drop_probability = probability("drop_probability");
+    q.delay_probability = probability("delay_probability");
+    q.duplicate_probability = probability("duplicate_probability");
+    q.delay_s = lf.positive("delay_ms", q.delay_s * 1e3) * 1e-3;
+    if (lf.has("freezes")) {
+      const json& fz = lf.raw("freezes");
+      if (!fz.is_array()) lf.fail("freezes", "expected an array of {start_s, duration_s}");
+      for (std::size_t i = 0; i < fz.size(); ++i) {
+        Reader w(f, fz[i], lf.field("freezes") + "[" + std::to_string(i) + "]");
+        w.allow({"start_s", "duration_s"});
+        if (!w.has("start_s") || !w.has("duration_s")) w.fail("", "a freeze needs start_s and duration_s");
+        q.freezes.push_back({w.nonneg("start_s", 0.0), w.positive("duration_s", 0.0)});
+      }
+    }
+    if (const std::string problem = q.problem(); !problem.empty()) lf.fail("", problem);
   }
   MetricsSettings& ms = s.metrics;
   ms.scenario = s.name;

@@ -107,6 +107,7 @@ void decode_state(const OffsetFrame& f, const offsets::LocalTangentFrame& origin
 ControllerSession::ControllerSession(const ControllerScenario& scenario, const SessionOptions& options,
                                      bridge::FsuipcClient& client)
     : scenario_(scenario), options_(options), client_(client) {
+  frame_period_s_ = last_dt_s_ = scenario_.dt_s;  // until frames measure it
   strategy_name_ = options_.strategy.empty() ? scenario_.strategy : options_.strategy;
   design_ = std::make_unique<DesignModel>(DesignModel::load(scenario_.design_model, scenario_.mass_kg));
   if (scenario_.mass_kg <= 0.0 && !scenario_.mass_option.empty()) {
@@ -171,17 +172,41 @@ void ControllerSession::fail_status(const char* what, Status s) noexcept {
   fail(failure_buf_);
 }
 
-bool ControllerSession::read_frame() noexcept {
-  queue_state_reads(client_, raw_);
-  const Status s = client_.process();
-  if (s != Status::kOk) {
-    fail_status("bridge lost", s);
-    return false;
+namespace {
+// How often a timed-out batch is sent again before the session gives up on
+// it: ten lost messages in a row are a dead link, not a transient.
+constexpr int kTransientTries = 10;
+}  // namespace
+
+ControllerSession::Result ControllerSession::fail_plant_silent() noexcept {
+  const int n = std::snprintf(failure_buf_, sizeof failure_buf_,
+                              "plant stopped publishing frames (last frame %u at t=%.3f s)", last_frame_,
+                              last_frame_time_s_);
+  if (metrics_->link_timeouts() > 0 && n > 0 && static_cast<std::size_t>(n) < sizeof failure_buf_) {
+    std::snprintf(failure_buf_ + n, sizeof failure_buf_ - static_cast<std::size_t>(n), " after %llu link timeouts",
+                  static_cast<unsigned long long>(metrics_->link_timeouts()));
   }
-  return true;
+  fail(failure_buf_);
+  return Result::kFailed;
 }
 
-bool ControllerSession::write_commands(std::uint32_t ack_frame) noexcept {
+ControllerSession::Io ControllerSession::read_frame(int tries) noexcept {
+  const double frame_before = raw_.frame;
+  for (int i = 0; i < tries; ++i) {
+    queue_state_reads(client_, raw_);
+    const Status s = client_.process();
+    if (s == Status::kOk) return Io::kOk;
+    if (s != Status::kTimeout) {
+      fail_status("bridge lost", s);
+      return Io::kFatal;
+    }
+    metrics_->note_link_timeout();
+    raw_.frame = frame_before;  // a failed batch delivers nothing
+  }
+  return Io::kTransient;
+}
+
+void ControllerSession::queue_commands(std::uint32_t ack_frame, bool refresh_disconnect) noexcept {
   const Command& c = holding_ ? held_ : out_.command;
   const SurfaceArray& lim = design_->surface_limits_rad();
   const SymmetricControls sym = symmetric_of(c.surfaces_rad);
@@ -190,11 +215,10 @@ bool ControllerSession::write_commands(std::uint32_t ack_frame) noexcept {
   const double le = std::min(lim[kLeftElevator], lim[kRightElevator]);
   // The 0x310A refresh comes first in the batch, so the inputs it guards are
   // never written without it (FSUIPC's order: disconnect, then write).
-  if (state_.time_s >= next_disconnect_refresh_s_) {
+  if (refresh_disconnect) {
     const double bits = offsets::kDisconnectElevator | offsets::kDisconnectAileron | offsets::kDisconnectRudder |
                         offsets::kDisconnectAllThrottles;
     client_.write(OffsetId::kAxisDisconnect, bits);
-    next_disconnect_refresh_s_ = state_.time_s + scenario_.disconnect_refresh_s;
   }
   client_.write(OffsetId::kElevatorInput, norm(sym.elevator_rad, le));
   client_.write(OffsetId::kAileronInput, norm(sym.aileron_rad, la));
@@ -215,12 +239,26 @@ bool ControllerSession::write_commands(std::uint32_t ack_frame) noexcept {
   client_.write(OffsetId::kSpacsControllerStep, static_cast<double>(steps_ & 0xFFFFFFFFu));
   client_.write(OffsetId::kSpacsTrackingError, tracking_error_rad());
   if (options_.lockstep) client_.write(OffsetId::kSpacsLockstepAck, static_cast<double>(ack_frame));
-  const Status s = client_.process();
-  if (s != Status::kOk) {
-    fail_status("bridge lost", s);
-    return false;
+}
+
+ControllerSession::Io ControllerSession::write_commands(std::uint32_t ack_frame) noexcept {
+  const bool refresh = state_.time_s >= next_disconnect_refresh_s_;
+  // FSUIPC writes are absolute values: sending the batch again after a lost
+  // message is harmless, so a timed-out batch is queued and sent again at once.
+  for (int i = 0; i < kTransientTries; ++i) {
+    queue_commands(ack_frame, refresh);
+    const Status s = client_.process();
+    if (s == Status::kOk) {
+      if (refresh) next_disconnect_refresh_s_ = state_.time_s + scenario_.disconnect_refresh_s;
+      return Io::kOk;
+    }
+    if (s != Status::kTimeout) {
+      fail_status("bridge lost", s);
+      return Io::kFatal;
+    }
+    metrics_->note_link_timeout();
   }
-  return true;
+  return Io::kTransient;
 }
 
 ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexcept {
@@ -235,10 +273,7 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
       return Result::kFailed;
     }
     if (started_ && silent_s >= options_.dead_after_s) {
-      std::snprintf(failure_buf_, sizeof failure_buf_, "plant stopped publishing frames (last frame %u at t=%.3f s)",
-                    last_frame_, last_frame_time_s_);
-      fail(failure_buf_);
-      return Result::kFailed;
+      return fail_plant_silent();
     }
     if (started_ && static_cast<double>(ticks_without_frame_) * options_.realtime_period_s >=
                         options_.stale_frames * frame_period_s_) {
@@ -252,7 +287,8 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
                       options_.stale_frames, last_frame_, last_frame_time_s_);
         report(1, msg);
       }
-      if (!write_commands(last_frame_)) return Result::kFailed;
+      // A transient failure is retried by the next tick's hold.
+      if (write_commands(last_frame_) == Io::kFatal) return Result::kFailed;
       return Result::kHolding;
     }
     return Result::kIdle;
@@ -285,6 +321,12 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
     reference_->start(state_);
     out_.command = trim;
     started_ = true;
+  } else if (dt > options_.stale_frames * frame_period_s_) {
+    // Back after a gap (a frozen link, a stalled plant): the commands were
+    // held meanwhile, so the laws' integrators and adaptation must not be
+    // credited with the gap in one step (Γ·μ·eᵀ·0.3 s would kick the
+    // weights). One nominal step instead; the period estimate is kept.
+    dt = last_dt_s_;
   } else if (dt > 0.0) {
     frame_period_s_ = dt;
   }
@@ -301,7 +343,16 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
   }
   metrics_->add(state_, ref_, out_.telemetry);
   ++steps_;
-  if (!write_commands(frame)) return Result::kFailed;
+  if (const Io io = write_commands(frame); io == Io::kFatal) {
+    return Result::kFailed;
+  } else if (io == Io::kTransient && options_.lockstep) {
+    // Realtime resends the commands next tick; in lockstep the ack is what the
+    // plant waits for, and the link has lost it kTransientTries times in a row.
+    std::snprintf(failure_buf_, sizeof failure_buf_,
+                  "the host did not take the commands for frame %u: %d timeouts in a row", frame, kTransientTries);
+    fail(failure_buf_);
+    return Result::kFailed;
+  }
   write_telemetry();
   const bool stopped = (raw_.sim_status != 0.0) && ((static_cast<unsigned>(raw_.sim_status) & offsets::kSimStopped) != 0);
   if (stopped || state_.time_s >= scenario_.duration_s - 0.5 * dt) done_ = true;
@@ -317,7 +368,9 @@ ControllerSession::Result ControllerSession::poll() noexcept {
     fail_status("bridge lost", s);
     return Result::kFailed;
   }
-  if (!read_frame()) return Result::kFailed;
+  if (const Io io = read_frame(kTransientTries); io != Io::kOk) {
+    return io == Io::kFatal ? Result::kFailed : Result::kIdle;  // transient: the doorbell still differs next time
+  }
   const auto frame = static_cast<std::uint32_t>(raw_.frame);
   if (frame == last_frame_ && started_) return Result::kIdle;
   last_frame_wall_ns_ = bridge::monotonic_ns();
@@ -339,10 +392,7 @@ ControllerSession::Result ControllerSession::wait_for_frame(std::chrono::nanosec
       return Result::kFailed;
     }
     if (started_ && silent_s >= options_.dead_after_s) {
-      std::snprintf(failure_buf_, sizeof failure_buf_, "plant stopped publishing frames (last frame %u at t=%.3f s)",
-                    last_frame_, last_frame_time_s_);
-      fail(failure_buf_);
-      return Result::kFailed;
+      return fail_plant_silent();
     }
     // No probe batch here: every transport's wait_doorbell reports a dead
     // host itself (kSendMsg and friends, Connection's contract), and a batch
@@ -354,7 +404,9 @@ ControllerSession::Result ControllerSession::wait_for_frame(std::chrono::nanosec
     fail_status("bridge lost", s);
     return Result::kFailed;
   }
-  if (!read_frame()) return Result::kFailed;
+  if (const Io io = read_frame(kTransientTries); io != Io::kOk) {
+    return io == Io::kFatal ? Result::kFailed : Result::kIdle;  // transient: the doorbell still differs next time
+  }
   if (static_cast<std::uint32_t>(raw_.frame) == last_frame_ && started_) return Result::kIdle;
   last_frame_wall_ns_ = bridge::monotonic_ns();
   return handle_frame(true);
@@ -362,8 +414,10 @@ ControllerSession::Result ControllerSession::wait_for_frame(std::chrono::nanosec
 
 ControllerSession::Result ControllerSession::tick() noexcept {
   if (done_) return failed_ ? Result::kFailed : Result::kDone;
-  if (!read_frame()) return Result::kFailed;
+  const Io io = read_frame(1);  // realtime: a lost read is a tick without a frame, retried next tick
+  if (io == Io::kFatal) return Result::kFailed;
   const auto frame = static_cast<std::uint32_t>(raw_.frame);
+  if (io == Io::kTransient) return handle_frame(false);
   const bool fresh = frame != 0 && (frame != last_frame_ || !started_);
   if (!started_ && !fresh) {
     // Nothing published yet: wait for the first frame within dead_after_s.

@@ -1,5 +1,5 @@
 spacs_add_gtest(bridge_test SOURCES batch_test.cpp host_test.cpp offset_log_test.cpp replay_test.cpp sha256_test.cpp
-                        tolerance_test.cpp
+                        tolerance_test.cpp fault_link_test.cpp
                 LIBS spacs::bridge)
 # Threads handing off through futexes and a shared host: also run under ThreadSanitizer.
 spacs_add_gtest(bridge_concurrency_test SOURCES handoff_test.cpp local_transport_test.cpp

@@ -34,7 +34,8 @@ add_dependencies(controller_three_process_test spacs-bridge spacs-plant spacs-co
 target_compile_definitions(controller_three_process_test PRIVATE
   SPACS_BRIDGE_EXE="$<TARGET_FILE:spacs-bridge>"
   SPACS_PLANT_EXE="$<TARGET_FILE:spacs-plant>"
-  SPACS_CONTROLLER_EXE="$<TARGET_FILE:spacs-controller>")
+  SPACS_CONTROLLER_EXE="$<TARGET_FILE:spacs-controller>"
+  SPACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 spacs_add_gtest(controller_hot_path_test
   SOURCES hot_path_test.cpp

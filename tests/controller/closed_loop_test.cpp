@@ -100,5 +100,41 @@ TEST(SoftSwitching, BlendsFromSymmetricToAsymmetricWithoutAJump) {
   EXPECT_TRUE(r.metrics.passed) << describe(r.metrics);
 }
 
+// A lossy link in lockstep: batches dropped (FSUIPC_ERR_TIMEOUT, retried),
+// duplicated (writes applied twice) and delayed. Lockstep waits for every
+// frame and every retry reads the same frame again, so the flight must be the
+// clean flight bit for bit, with the faults visible only in the counters.
+TEST(LinkFaults, ALossyLinkInLockstepFliesTheCleanFlightExactly) {
+  const std::string base = scenario_path("herbst-case1");
+  const auto clean = testing::fly_closed_loop(base);
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(base));
+  j["controller"]["link_faults"] = {{"seed", 11},
+                                    {"drop_probability", 0.03},
+                                    {"duplicate_probability", 0.03},
+                                    {"delay_probability", 0.001},
+                                    {"delay_ms", 0.2}};
+  const auto file = std::filesystem::temp_directory_path() / ("spacs-lossy-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(file) << j.dump();
+  const auto lossy = testing::fly_closed_loop(file.string());
+  std::filesystem::remove(file);
+  ASSERT_FALSE(clean.failed || lossy.failed) << lossy.failure;
+  ASSERT_TRUE(lossy.metrics.link_faults.has_value());
+  const bridge::LinkFaultCounts& c = *lossy.metrics.link_faults;
+  // ~2 batches a frame for 20000 frames at 3 %: well over a thousand of each.
+  EXPECT_GT(c.dropped, 1000u);
+  EXPECT_GT(c.duplicated, 1000u);
+  EXPECT_GT(c.delayed, 10u);
+  EXPECT_EQ(lossy.metrics.link_timeouts, c.dropped);  // every drop seen, counted and retried
+  EXPECT_EQ(clean.metrics.link_timeouts, 0u);
+  nlohmann::json a = nlohmann::json::parse(metrics_json(clean.metrics));
+  nlohmann::json b = nlohmann::json::parse(metrics_json(lossy.metrics));
+  for (const char* k : {"link_timeouts", "link_faults"}) {
+    a.erase(k);
+    b.erase(k);
+  }
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_TRUE(lossy.metrics.passed) << describe(lossy.metrics);
+}
+
 }  // namespace
 }  // namespace spacs::control

@@ -118,6 +118,83 @@ TEST(ThreeProcesses, ControllerExitsThreeWhenTheBridgeStops) {
   std::filesystem::remove_all(dir);
 }
 
+// herbst-case1, shortened, with controller.link_faults; the file lives in `dir`.
+std::string lossy_scenario(const std::string& dir, double duration_s, const nlohmann::json& faults) {
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(std::string(SPACS_SOURCE_DIR) + "/controller/scenarios/herbst-case1.json"));
+  j["duration_s"] = duration_s;
+  j["controller"].erase("bounds");  // the flight's bounds are for the whole 20 s
+  j["controller"]["link_faults"] = faults;
+  const std::string file = dir + "/lossy.json";
+  std::ofstream(file) << j.dump(2);
+  return file;
+}
+
+// Real time: the link freezes for 0.3 s (the host seems to stop: reads return
+// what they last did, writes are lost, no doorbell). The controller must hold
+// its last commands and say so, then resume when frames are back; drops and
+// duplicates around it are retried and counted; the run completes.
+TEST(ThreeProcesses, RealtimeLinkFreezeHoldsTheCommandsThenResumes) {
+  const std::string instance = spacs::testing::unique_instance("ctlfreeze");
+  spacs::testing::DaemonProcess bridge(instance);
+  const std::string uri = "shm://" + instance;
+  const std::string dir = "/tmp/spacs-freeze-" + instance;
+  std::filesystem::create_directories(dir);
+  const std::string scenario =
+      lossy_scenario(dir, 3.0,
+                     {{"seed", 5},
+                      {"drop_probability", 0.01},
+                      {"duplicate_probability", 0.01},
+                      {"freezes", {{{"start_s", 1.0}, {"duration_s", 0.3}}}}});
+  const pid_t plant = spawn({SPACS_PLANT_EXE, "--scenario", scenario, "--fsuipc", uri, "--mode", "realtime"},
+                            dir + "/plant.log");
+  const pid_t ctl = spawn({SPACS_CONTROLLER_EXE, "--scenario", scenario, "--fsuipc", uri, "--metrics",
+                           dir + "/metrics.json"},
+                          dir + "/controller.log");
+  const int ctl_rc = wait_exit(ctl, 30);
+  wait_exit(plant, 10);
+  const std::string log = slurp(dir + "/controller.log");
+  ASSERT_EQ(ctl_rc, 0) << log;
+  const std::size_t hold = log.find("holding the last commands");
+  const std::size_t back = log.find("frames are back");
+  ASSERT_NE(hold, std::string::npos) << log;
+  ASSERT_NE(back, std::string::npos) << log;
+  EXPECT_LT(hold, back);
+  EXPECT_NE(log.find("link faults armed"), std::string::npos) << log;
+  const auto m = nlohmann::json::parse(std::ifstream(dir + "/metrics.json"));
+  EXPECT_FALSE(m["diverged"].get<bool>()) << m.dump(2);
+  EXPECT_GT(m["link_faults"]["frozen"].get<int>(), 100) << m.dump(2);  // ~300 ticks of reads in the window
+  EXPECT_GT(m["link_faults"]["dropped"].get<int>(), 0) << m.dump(2);
+  EXPECT_GT(m["link_faults"]["duplicated"].get<int>(), 0) << m.dump(2);
+  EXPECT_GT(m["link_timeouts"].get<int>(), 0) << m.dump(2);
+  EXPECT_GE(m["duration_s"].get<double>(), 2.9);
+  std::filesystem::remove_all(dir);
+}
+
+// Lockstep: a freeze longer than the 1 s watchdog is a lost plant, exit 3 with
+// the cause, and the plant (waiting for acknowledgements) gives up too.
+TEST(ThreeProcesses, LockstepLinkFreezeBeyondTheWatchdogIsExitThree) {
+  const std::string instance = spacs::testing::unique_instance("ctlfreeze1s");
+  spacs::testing::DaemonProcess bridge(instance);
+  const std::string uri = "shm://" + instance;
+  const std::string dir = "/tmp/spacs-freeze1s-" + instance;
+  std::filesystem::create_directories(dir);
+  const std::string scenario = lossy_scenario(dir, 20.0, {{"freezes", {{{"start_s", 0.5}, {"duration_s", 5.0}}}}});
+  // --speed 1: lockstep paced to real time, so the link's clock meets the window mid-flight.
+  const pid_t plant = spawn(
+      {SPACS_PLANT_EXE, "--scenario", scenario, "--fsuipc", uri, "--mode", "lockstep", "--speed", "1"},
+      dir + "/plant.log");
+  const pid_t ctl = spawn({SPACS_CONTROLLER_EXE, "--scenario", scenario, "--fsuipc", uri, "--lockstep"},
+                          dir + "/controller.log");
+  const int ctl_rc = wait_exit(ctl, 30);
+  const int plant_rc = wait_exit(plant, 10);
+  const std::string log = slurp(dir + "/controller.log");
+  EXPECT_EQ(ctl_rc, 3) << log;
+  EXPECT_NE(log.find("plant stopped publishing frames"), std::string::npos) << log;
+  EXPECT_EQ(plant_rc, 3) << slurp(dir + "/plant.log");
+  EXPECT_NE(slurp(dir + "/plant.log").find("did not acknowledge"), std::string::npos) << slurp(dir + "/plant.log");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ThreeProcesses, BadScenarioIsExitTwo) {
   const pid_t ctl = spawn({SPACS_CONTROLLER_EXE, "--scenario", "no-such-scenario", "--fsuipc", "local"},
                           "/tmp/spacs-ctl-bad.log");

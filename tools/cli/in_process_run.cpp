@@ -5,13 +5,20 @@
 namespace spacs::tools {
 
 namespace {
+// `faults` (when given and any()) wraps the link in a FaultyLink, armed after the handshake.
 std::unique_ptr<bridge::FsuipcClient> open_local(const std::shared_ptr<bridge::LocalHost>& host,
-                                                 bridge::ClientRole role, const char* name) {
+                                                 bridge::ClientRole role, const char* name,
+                                                 const bridge::LinkFaultSchedule* faults = nullptr,
+                                                 bridge::FaultyLink** link = nullptr) {
   bridge::ConnectOptions options;
   options.role = role;
   options.application_name = name;
-  auto client = std::make_unique<bridge::FsuipcClient>(bridge::connect_local(host, options));
+  bridge::FaultyLink* faulty = nullptr;
+  auto client = std::make_unique<bridge::FsuipcClient>(bridge::with_link_faults(
+      bridge::connect_local(host, options), faults != nullptr ? *faults : bridge::LinkFaultSchedule{}, faulty));
   if (client->handshake() != bridge::Status::kOk) throw std::runtime_error("the in-process host refused the handshake");
+  if (faulty != nullptr) faulty->arm();
+  if (link != nullptr) *link = faulty;
   return client;
 }
 }  // namespace
@@ -23,7 +30,6 @@ InProcessRun::InProcessRun(const std::filesystem::path& scenario_file, const InP
     recording_ = true;
   }
   plant_client_ = open_local(host_, bridge::ClientRole::kSimulator, "spacs-plant");
-  controller_client_ = open_local(host_, bridge::ClientRole::kClient, "spacs-controller");
 
   plant_scenario_ = plant::load_plant_scenario(scenario_file);
   if (options.seed) plant_scenario_.seed = *options.seed;
@@ -38,6 +44,8 @@ InProcessRun::InProcessRun(const std::filesystem::path& scenario_file, const InP
   sim_ = std::make_unique<plant::Simulator>(*nominal_, plant_scenario_, sim_options, *plant_client_);
 
   controller_scenario_ = control::load_scenario(scenario_file);
+  controller_client_ = open_local(host_, bridge::ClientRole::kClient, "spacs-controller",
+                                  &controller_scenario_.link_faults, &link_faults_);
   control::SessionOptions session_options;
   session_options.strategy = options.strategy;
   session_options.seed = options.seed.value_or(controller_scenario_.seed);
@@ -68,6 +76,7 @@ control::MetricsResult InProcessRun::finish() {
   finished_ = true;
   sim_->stop();
   control::MetricsResult metrics = session_->finish();
+  if (link_faults_ != nullptr) metrics.link_faults = link_faults_->counts();
   if (recording_) {
     host_->stop_recording();
     recording_ = false;

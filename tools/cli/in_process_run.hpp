@@ -10,6 +10,7 @@
 #include <string>
 
 #include "spacs/bridge/client.hpp"
+#include "spacs/bridge/fault_link.hpp"
 #include "spacs/bridge/local_transport.hpp"
 #include "spacs/control/scenario.hpp"
 #include "spacs/control/session.hpp"
@@ -50,6 +51,7 @@ class InProcessRun {
  private:
   std::shared_ptr<bridge::LocalHost> host_;
   std::unique_ptr<bridge::FsuipcClient> plant_client_, controller_client_;
+  bridge::FaultyLink* link_faults_ = nullptr;  // owned by controller_client_; null on a clean link
   plant::PlantScenario plant_scenario_;
   std::unique_ptr<plant::AircraftModel> nominal_;
   std::unique_ptr<plant::Simulator> sim_;

@@ -11,6 +11,7 @@
 
 #include "spacs/bridge/client.hpp"
 #include "spacs/bridge/connection.hpp"
+#include "spacs/bridge/fault_link.hpp"
 #include "spacs/control/session.hpp"
 #include "spacs/plant/simulator.hpp"
 
@@ -37,10 +38,16 @@ inline ClosedLoopResult fly_closed_loop(const std::string& scenario_file, const 
   plant_options.application_name = "spacs-plant";
   auto plant_client = bridge::FsuipcClient::open(uri, plant_options);
   if (!plant_client.client) throw std::runtime_error("plant cannot open " + uri + ": " + plant_client.message);
+  const ControllerScenario sc = load_scenario(std::filesystem::path(scenario_file));
   bridge::ConnectOptions ctl_options;
   ctl_options.application_name = "spacs-controller";
-  auto ctl_client = bridge::FsuipcClient::open(uri, ctl_options);
+  // The scenario's controller.link_faults, as spacs-controller applies them.
+  bridge::OpenResult link = bridge::open_connection(uri, ctl_options);
+  if (!link.connection) throw std::runtime_error("controller cannot open " + uri + ": " + link.message);
+  bridge::FaultyLink* faults = nullptr;
+  auto ctl_client = bridge::FsuipcClient::open(bridge::with_link_faults(std::move(link.connection), sc.link_faults, faults));
   if (!ctl_client.client) throw std::runtime_error("controller cannot open " + uri + ": " + ctl_client.message);
+  if (faults != nullptr) faults->arm();
 
   plant::PlantScenario ps = plant::load_plant_scenario(scenario_file);
   if (seed) ps.seed = *seed;
@@ -52,7 +59,6 @@ inline ClosedLoopResult fly_closed_loop(const std::string& scenario_file, const 
   so.mode = offsets::SimMode::kLockstep;
   plant::Simulator sim(nominal, ps, so, *plant_client.client);
 
-  const ControllerScenario sc = load_scenario(std::filesystem::path(scenario_file));
   SessionOptions opt;
   opt.strategy = strategy;
   opt.lockstep = true;
@@ -73,6 +79,7 @@ inline ClosedLoopResult fly_closed_loop(const std::string& scenario_file, const 
   r.failed = session.failed();
   r.failure = session.failure();
   r.steps = session.steps();
+  if (faults != nullptr) r.metrics.link_faults = faults->counts();
   return r;
 }
 

@@ -41,6 +41,9 @@ class FsuipcClient {
   // Opens `uri` and runs the SDK's Open handshake (sim_required: SIM_ANY = 0).
   static Opened open(std::string_view uri, const ConnectOptions& options,
                      std::uint32_t sim_required = 0);
+  // The same handshake over a connection opened (and perhaps wrapped, e.g. in
+  // a FaultyLink) by the caller; `connection` must not be null.
+  static Opened open(std::unique_ptr<Connection> connection, std::uint32_t sim_required = 0);
 
   explicit FsuipcClient(std::unique_ptr<Connection> connection);
 

@@ -37,6 +37,7 @@
 
 #include <Eigen/Core>
 
+#include "spacs/bridge/fault_link.hpp"
 #include "spacs/control/types.hpp"
 
 namespace spacs::control {
@@ -87,6 +88,10 @@ struct MetricsResult {
   double initial_alpha_deg = 0.0, initial_airspeed_mps = 0.0;
   double rms_attitude_error_deg = 0.0;
   std::uint64_t deadline_overruns = 0;
+  std::uint64_t link_timeouts = 0;  // batches the host did not answer in time (transient, retried)
+  // What a FaultyLink injected (scenario controller.link_faults); nullopt when
+  // the link was clean. Set by whoever built the link, not by the accumulator.
+  std::optional<bridge::LinkFaultCounts> link_faults;
   std::uint64_t steps = 0;
   bool diverged = false;
   std::string divergence_reason;
@@ -104,6 +109,8 @@ class MetricsAccumulator {
   // One control step: the state the law saw, its reference, its telemetry.
   void add(const SensedState& x, const Reference& ref, const Telemetry& tm) noexcept;
   void note_overrun(std::uint64_t count = 1) noexcept { overruns_ += count; }
+  void note_link_timeout() noexcept { ++link_timeouts_; }
+  std::uint64_t link_timeouts() const noexcept { return link_timeouts_; }
   void mark_diverged(const char* reason) noexcept;
   bool diverged() const { return diverged_; }
   // Closes the run and evaluates `bounds` (diverged always fails).
@@ -113,7 +120,7 @@ class MetricsAccumulator {
   MetricsSettings s_;
   bool started_ = false;
   double t0_ = 0.0, t_last_ = 0.0;
-  std::uint64_t steps_ = 0, saturated_steps_ = 0, overruns_ = 0;
+  std::uint64_t steps_ = 0, saturated_steps_ = 0, overruns_ = 0, link_timeouts_ = 0;
   double max_alpha_ = -1e300, max_beta_ = 0.0, max_theta_ = -1e300;
   double max_e_ = 0.0, max_a_ = 0.0, max_r_ = 0.0;
   double last_outside_band_s_ = 0.0;

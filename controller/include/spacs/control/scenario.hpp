@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "spacs/bridge/fault_link.hpp"
 #include "spacs/control/asymmetric_ndi.hpp"
 #include "spacs/control/design_model.hpp"
 #include "spacs/control/excitation.hpp"
@@ -63,6 +64,9 @@ struct ControllerScenario {
   std::vector<ExcitationPulse> excitation;  // identification flights
   MetricsSettings metrics;
   std::vector<Bound> bounds;
+  // Seeded link faults between this controller and its host (controller/README.md
+  // "Link faults"); empty (any() false) in every flight scenario.
+  bridge::LinkFaultSchedule link_faults;
 };
 
 // NAME -> <data root>/controller/scenarios/NAME.json; a path (containing '/'

@@ -107,9 +107,15 @@ class ControllerSession {
   MetricsResult finish();
 
  private:
+  // A batch's outcome: kTimeout from the host is transient (a lost message, a
+  // lock held too long: retried, counted in link_timeouts); anything else
+  // that is not kOk means the host is gone (fatal, failed_ set).
+  enum class Io { kOk, kTransient, kFatal };
   Result handle_frame(bool have_new_frame) noexcept;
-  bool read_frame() noexcept;
-  bool write_commands(std::uint32_t ack_frame) noexcept;
+  Io read_frame(int tries) noexcept;
+  Result fail_plant_silent() noexcept;  // the dead-frame watchdog fired
+  void queue_commands(std::uint32_t ack_frame, bool refresh_disconnect) noexcept;
+  Io write_commands(std::uint32_t ack_frame) noexcept;
   void write_telemetry() noexcept;
   double tracking_error_rad() const noexcept;  // for 0x66F4
   void fail(const char* what) noexcept;
