@@ -260,36 +260,38 @@ AttachResult attach_segment(std::string_view instance, std::chrono::milliseconds
         try {
           bip::mapped_region region(shm, bip::read_write);
           auto& segment = *static_cast<Segment*>(region.get_address());
-          const SegmentHeader& h = segment.header;
-          if (h.magic != kSegmentMagic) {
+          SegmentHeader& h = segment.header;
+          const auto state = static_cast<SegmentState>(atomic(h.state).load(std::memory_order_acquire));
+          if (state == SegmentState::kInitializing) {
+            // The daemon has sized the object and is filling it in (state is
+            // published last): not an answer yet, try again until `wait` ends.
+            message = "/dev/shm/" + name + " is still being created by its spacs-bridge";
+          } else if (h.magic != kSegmentMagic) {
             result.status = Status::kVersion;
             result.message = "/dev/shm/" + name + " is not a spacs segment";
             return result;
-          }
-          if (h.layout_version != kLayoutVersion || region.get_size() < sizeof(Segment)) {
+          } else if (h.layout_version != kLayoutVersion || region.get_size() < sizeof(Segment)) {
             result.status = Status::kVersion;
             result.message = "/dev/shm/" + name + " has segment layout version " +
                              std::to_string(h.layout_version) + "; this client knows version " +
                              std::to_string(kLayoutVersion) + " (rebuild it or the daemon)";
             return result;
-          }
-          if (h.catalog_identity != offsets::catalog_identity()) {
+          } else if (h.catalog_identity != offsets::catalog_identity()) {
             result.status = Status::kVersion;
             result.message = "/dev/shm/" + name + " was created with a different offset catalog";
             return result;
-          }
-          status = liveness(segment, monotonic_ns());
-          if (status == Status::kOk) {
+          } else if (status = liveness(segment, monotonic_ns()); status == Status::kOk) {
             prefault(region.get_address(), region.get_size());
             result.mapping = std::make_unique<BoostMappedSegment>(std::string(instance),
                                                                   std::move(shm), std::move(region));
             return result;
+          } else {
+            message = status == Status::kTimeout
+                          ? "the spacs-bridge of instance '" + std::string(instance) +
+                                "' is stale (no heartbeat for over 1 s; is pid " +
+                                std::to_string(h.daemon_pid) + " still running?)"
+                          : "the spacs-bridge of instance '" + std::string(instance) + "' has stopped";
           }
-          message = status == Status::kTimeout
-                        ? "the spacs-bridge of instance '" + std::string(instance) +
-                              "' is stale (no heartbeat for over 1 s; is pid " +
-                              std::to_string(h.daemon_pid) + " still running?)"
-                        : "the spacs-bridge of instance '" + std::string(instance) + "' has stopped";
         } catch (const bip::interprocess_exception& e) {
           message = "cannot map /dev/shm/" + name + ": " + e.what();
         }
