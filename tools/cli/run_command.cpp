@@ -180,9 +180,26 @@ int run_processes(Session& s) {
       break;
     }
     if (auto status = plant_process.poll()) {
+      // A plant that flew its whole duration (exit 0) may end a moment before
+      // the controller has written its metrics: let the controller finish by
+      // itself (it completes, or notices the silence and exits 3 within 1 s).
+      std::optional<int> controller_status;
+      if (*status == 0) {
+        for (int i = 0; i < 50 && !controller_status; ++i) {
+          std::this_thread::sleep_for(kWatchPeriod);
+          controller_status = controller_process.poll();
+        }
+      }
+      progress.show(peek_progress(attached.mapping->segment().space), true);
       progress.end();
-      spdlog::error("spacs-plant {} before the controller finished: {}", ChildProcess::describe(*status),
-                    last_error_line(s.dir / "plant.log"));
+      if (controller_status && *controller_status == 0) break;
+      if (controller_status) {
+        spdlog::error("spacs-controller {} after spacs-plant completed: {}", ChildProcess::describe(*controller_status),
+                      last_error_line(s.dir / "controller.log"));
+      } else {
+        spdlog::error("spacs-plant {} before the controller finished: {}", ChildProcess::describe(*status),
+                      last_error_line(s.dir / "plant.log"));
+      }
       outcome = kPeerDied;
       break;
     }
