@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "spacs/offsets/catalog.hpp"
+#include "spacs/offsets/well_known.hpp"
 #include "spacs/offsets/raw_type.hpp"
 
 namespace spacs::bridge {
@@ -103,9 +104,14 @@ void apply_write(OffsetSpace& space, std::uint32_t offset, const std::byte* src,
     out.axis_disconnect_written = true;
     // The host's own bookkeeping is part of the batch too: journal it, or a
     // rolled-back batch would leave a refresh counted (found by fuzz_host_batch).
-    if (journal != nullptr) journal_append(*journal, space, kAxisDisconnectWrites, 2);
-    std::byte* counter = space.at(kAxisDisconnectWrites);
-    store_le<std::uint16_t>(counter, static_cast<std::uint16_t>(load_le<std::uint16_t>(counter) + 1));
+    // Only where the extension block is (HostFlavour::kPlainFsuipc leaves
+    // 0x66C0-0x66FF to other programs, as the real FSUIPC does).
+    if (load_le<std::uint8_t>(space.at(offsets::entry(OffsetId::kSpacsExtVersion).address)) ==
+        offsets::kExtensionBlockVersion) {
+      if (journal != nullptr) journal_append(*journal, space, kAxisDisconnectWrites, 2);
+      std::byte* counter = space.at(kAxisDisconnectWrites);
+      store_le<std::uint16_t>(counter, static_cast<std::uint16_t>(load_le<std::uint16_t>(counter) + 1));
+    }
   }
 }
 

@@ -44,8 +44,8 @@ class LocalConnection final : public Connection {
 
 }  // namespace
 
-LocalHost::LocalHost() : space_(std::make_unique<OffsetSpace>()) {
-  initialize_offset_space(*space_);
+LocalHost::LocalHost(HostFlavour flavour) : space_(std::make_unique<OffsetSpace>()) {
+  initialize_offset_space(*space_, flavour);
 }
 
 std::shared_ptr<LocalHost> LocalHost::named(const std::string& name) {

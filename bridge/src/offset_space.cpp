@@ -13,7 +13,7 @@ using offsets::entry;
 using offsets::load_le;
 using offsets::store_le;
 
-void initialize_offset_space(OffsetSpace& space) {
+void initialize_offset_space(OffsetSpace& space, HostFlavour flavour) {
   space.bytes.fill(std::byte{0});
   store_le<std::uint32_t>(space.at(entry(OffsetId::kFsuipcVersion).address),
                           offsets::kEmulatedFsuipcVersion);
@@ -22,8 +22,9 @@ void initialize_offset_space(OffsetSpace& space) {
                           offsets::kFsuipcSignature);
   store_le<std::uint16_t>(space.at(entry(OffsetId::kFsuipcStatus).address),
                           offsets::kStatusFullIpcAccess);
-  store_le<std::uint8_t>(space.at(entry(OffsetId::kSpacsExtVersion).address),
-                         offsets::kExtensionBlockVersion);
+  if (flavour == HostFlavour::kSpacs) {
+    store_le<std::uint8_t>(space.at(entry(OffsetId::kSpacsExtVersion).address), offsets::kExtensionBlockVersion);
+  }
   // 1x simulation rate until a simulator says otherwise.
   store_le<std::uint16_t>(space.at(entry(OffsetId::kSimRate).address), 256);
 }

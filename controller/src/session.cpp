@@ -2,7 +2,9 @@
 
 #include <cinttypes>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
+#include <type_traits>
 #include <numbers>
 #include <stdexcept>
 
@@ -194,8 +196,31 @@ ControllerSession::Io ControllerSession::read_frame(int tries) noexcept {
   const double frame_before = raw_.frame;
   for (int i = 0; i < tries; ++i) {
     queue_state_reads(client_, raw_);
+    // The first batch also asks what kind of host this is (0x66C0).
+    if (!host_checked_) client_.read(OffsetId::kSpacsExtVersion, host_ext_version_);
     const Status s = client_.process();
-    if (s == Status::kOk) return Io::kOk;
+    if (s == Status::kOk) {
+      if (!host_checked_) {
+        host_checked_ = true;
+        const bool plain = host_ext_version_ != offsets::kExtensionBlockVersion;
+        // Lockstep keeps spacs's protocol whatever the host says (a log
+        // recorded before this check replays as it was recorded).
+        host_clock_ = plain && !options_.lockstep;
+        if (plain && options_.lockstep) {
+          report(1, "controller: the host looks like a plain FSUIPC (0x66C0 is not spacs's extension block), which "
+                    "publishes no lockstep frames: fly it in real time (without --lockstep)");
+        }
+        if (host_clock_) {
+          report(1, "controller: the host is a plain FSUIPC (0x66C0 is not spacs's extension block): a frame is a "
+                    "change of the state offsets, timed on the controller's clock; split surfaces are not available");
+          host_clock_origin_ns_ = bridge::monotonic_ns();
+          // Until measured: a simulator draws at 20 Hz or more.
+          frame_period_s_ = last_dt_s_ = 0.05;
+        }
+      }
+      if (host_clock_) synthesize_host_clock_frame();
+      return Io::kOk;
+    }
     if (s != Status::kTimeout) {
       fail_status("bridge lost", s);
       return Io::kFatal;
@@ -204,6 +229,32 @@ ControllerSession::Io ControllerSession::read_frame(int tries) noexcept {
     raw_.frame = frame_before;  // a failed batch delivers nothing
   }
   return Io::kTransient;
+}
+
+static_assert(std::is_standard_layout_v<OffsetFrame> &&
+                  offsetof(OffsetFrame, n1_2) - offsetof(OffsetFrame, latitude) ==
+                      (sizeof(OffsetFrame) / sizeof(double) - 6) * sizeof(double),
+              "OffsetFrame: latitude..n1_2 must be contiguous doubles, the last ones of the struct");
+
+void ControllerSession::synthesize_host_clock_frame() noexcept {
+  // FNV-1a over the bytes of every state value the simulator moves. At 1 kHz
+  // against a simulator's 20-60 Hz, most reads repeat the last frame exactly.
+  const double* first = &raw_.latitude;
+  const double* last = &raw_.n1_2;
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(first);
+  const std::size_t n = static_cast<std::size_t>(last - first + 1) * sizeof(double);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 0x100000001B3ull;
+  if (host_frames_ == 0 || h != host_fingerprint_) {
+    host_fingerprint_ = h;
+    ++host_frames_;
+    host_frame_time_s_ = static_cast<double>(bridge::monotonic_ns() - host_clock_origin_ns_) * 1e-9;
+  }
+  raw_.frame = host_frames_;
+  raw_.sim_time = host_frame_time_s_;
+  raw_.sim_status = 0.0;
+  // FS has one elevator: both halves are its deflection.
+  raw_.left_elevator = raw_.right_elevator = raw_.elevator;
 }
 
 void ControllerSession::queue_commands(std::uint32_t ack_frame, bool refresh_disconnect) noexcept {
@@ -227,6 +278,7 @@ void ControllerSession::queue_commands(std::uint32_t ack_frame, bool refresh_dis
   client_.write(OffsetId::kThrottle2Lever, c.throttle);
   client_.write(OffsetId::kThrottle1Axis, c.throttle);
   client_.write(OffsetId::kThrottle2Axis, c.throttle);
+  if (host_clock_) return;  // a plain FSUIPC: 0x66C0-0x66FF is other programs' free area, left alone
   if (c.split_surfaces) {
     client_.write(OffsetId::kSpacsLeftAileronInput, norm(c.surfaces_rad[kLeftAileron], lim[kLeftAileron]));
     client_.write(OffsetId::kSpacsRightAileronInput, norm(c.surfaces_rad[kRightAileron], lim[kRightAileron]));
@@ -340,6 +392,11 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
   if (!scenario_.excitation.empty()) {
     apply_excitation(scenario_.excitation, state_.time_s, out_.command);
     strategy_->applied(out_.command);
+  }
+  if (host_clock_ && out_.command.split_surfaces) {
+    fail("the strategy commands split surfaces (0x66C4-0x66CA), which a plain FSUIPC host does not have: fly it "
+         "against spacs-plant");
+    return Result::kFailed;
   }
   metrics_->add(state_, ref_, out_.telemetry);
   ++steps_;

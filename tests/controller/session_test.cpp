@@ -2,8 +2,12 @@
 // simulator-role client writing frames): the lockstep hand-off, the 0x310A
 // refresh on sim time, the liveness counter, the command encoding, and the
 // failsafe (hold after 20 frame periods, stop after 1 s) in realtime mode.
+#include <algorithm>
+#include <thread>
+
 #include <gtest/gtest.h>
 
+#include "spacs/bridge/local_transport.hpp"
 #include "spacs/control/session.hpp"
 #include "spacs/offsets/geodesy.hpp"
 #include "support/closed_loop.hpp"
@@ -183,6 +187,79 @@ TEST(ControllerSession, WaitsLongerForTheFirstFrameThanForTheNext) {
   EXPECT_EQ(r, ControllerSession::Result::kFailed);
   EXPECT_EQ(k, 3000);
   EXPECT_NE(never.failure().find("no frame from the plant within 3.0 s"), std::string::npos) << never.failure();
+}
+
+// A plain FSUIPC host (the real one in FS2004: 0x66C0 is the free user area,
+// zero) and a simulator that updates the state offsets at its own frame rate,
+// here 50 Hz, with no spacs frame counter, sim time or doorbell. In real time
+// the controller takes each change of the state as a frame, timed on its own
+// clock, flies it, and leaves the free area alone; when the simulator stops
+// moving it holds and then stops as with spacs-plant.
+TEST(ControllerSession, FliesAPlainFsuipcHostOnItsOwnClock) {
+  const std::string name = "plain-fsuipc-" + std::to_string(::getpid());
+  auto host = std::make_shared<bridge::LocalHost>(bridge::HostFlavour::kPlainFsuipc);
+  bridge::ConnectOptions sim_options;
+  sim_options.role = bridge::ClientRole::kSimulator;
+  sim_options.application_name = "fs2004";
+  bridge::FsuipcClient fs(bridge::connect_local(host, sim_options));
+  ASSERT_EQ(fs.handshake(), bridge::Status::kOk);
+  bridge::ConnectOptions ctl_options;
+  ctl_options.application_name = "spacs-controller";
+  bridge::FsuipcClient ctl(bridge::connect_local(host, ctl_options));
+  ASSERT_EQ(ctl.handshake(), bridge::Status::kOk);
+  std::vector<std::string> messages;
+  SessionOptions opt;
+  opt.lockstep = false;
+  opt.log = [&](int, const char* m) { messages.emplace_back(m); };
+  const ControllerScenario sc = load_scenario(std::string("herbst-case1"));
+  ControllerSession session(sc, opt, ctl);
+  const offsets::LocalTangentFrame ltf({0.6, 0.05});
+  auto draw = [&](double t) {  // one FS frame: level flight north at 100 m/s
+    const offsets::GeodeticPosition g = ltf.to_geodetic({100.0 * t, 0.0});
+    fs.write(OffsetId::kLatitude, g.latitude_rad);
+    fs.write(OffsetId::kLongitude, g.longitude_rad);
+    fs.write(OffsetId::kAltitude, 1000.0);
+    fs.write(OffsetId::kPitch, 0.1);
+    fs.write(OffsetId::kVelocityBodyX, 99.5);
+    fs.write(OffsetId::kVelocityBodyZ, 10.0);
+    fs.write(OffsetId::kAirVelocityBodyX, 99.5);
+    fs.write(OffsetId::kAirVelocityBodyZ, 10.0);
+    fs.write(OffsetId::kAmbientDensity, 1.11);
+    fs.write(OffsetId::kEngine1JetThrust, 15000.0);
+    fs.write(OffsetId::kEngine2JetThrust, 15000.0);
+    ASSERT_EQ(fs.process(), bridge::Status::kOk);
+  };
+  // 1 s of 1 ms ticks, the simulator drawing every 20 ms.
+  int steps = 0, holds = 0;
+  for (int k = 0; k < 1000; ++k) {
+    if (k % 20 == 0) draw(k * 0.001);
+    const auto r = session.tick();
+    ASSERT_NE(r, ControllerSession::Result::kFailed) << session.failure();
+    steps += r == ControllerSession::Result::kStepped;
+    holds += r == ControllerSession::Result::kHolding;
+    std::this_thread::sleep_for(std::chrono::microseconds(1000));
+  }
+  EXPECT_EQ(steps, 50);  // one step per simulator frame, none for the repeats
+  EXPECT_EQ(holds, 0);   // 20 ms between frames is the simulator's rate, not a stall
+  EXPECT_TRUE(std::any_of(messages.begin(), messages.end(),
+                          [](const std::string& m) { return m.find("plain FSUIPC") != std::string::npos; }));
+  // The commands went out the FS way; the free area 0x66C0-0x66FF stayed zero.
+  double disconnect = 0;
+  fs.read(OffsetId::kAxisDisconnect, disconnect);
+  ASSERT_EQ(fs.process(), bridge::Status::kOk);
+  EXPECT_EQ(static_cast<int>(disconnect) & offsets::kDisconnectElevator, offsets::kDisconnectElevator);
+  const bridge::OffsetSpace space = host->snapshot();
+  for (std::uint16_t a = 0x66C0; a < 0x6700; ++a) ASSERT_EQ(space.bytes[a], std::byte{0}) << std::hex << a;
+  // The simulator freezes: hold after 20 of its frame periods, stop after 1 s.
+  ControllerSession::Result r = ControllerSession::Result::kIdle;
+  int k = 0;
+  for (; k < 3000 && r != ControllerSession::Result::kFailed; ++k) {
+    r = session.tick();
+    holds += r == ControllerSession::Result::kHolding;
+  }
+  EXPECT_GT(holds, 0);
+  EXPECT_EQ(r, ControllerSession::Result::kFailed);
+  EXPECT_NE(session.failure().find("plant stopped publishing frames"), std::string::npos) << session.failure();
 }
 
 TEST(ControllerSession, SameSeedGivesBitIdenticalCommands) {

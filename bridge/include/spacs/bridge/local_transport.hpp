@@ -22,7 +22,7 @@ namespace spacs::bridge {
 
 class LocalHost {
  public:
-  LocalHost();
+  explicit LocalHost(HostFlavour flavour = HostFlavour::kSpacs);
 
   // The process-wide host called `name`, created on first use.
   static std::shared_ptr<LocalHost> named(const std::string& name);

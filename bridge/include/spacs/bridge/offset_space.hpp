@@ -30,7 +30,12 @@ static_assert(sizeof(OffsetSpace) == kOffsetSpaceBytes);
 // A new offset space: all zeros except the version block that the SDK's Open
 // checks (0x3304 >= 0x19980005, 0x3308 = 7, 0x330A = 0xFADE), the status word,
 // and the spacs extension block's version byte (INTERFACES.md).
-void initialize_offset_space(OffsetSpace& space);
+// kSpacs: spacs's hosts (spacs-bridge, spacs-winhost, `local`), which set the
+// extension block's version byte at 0x66C0. kPlainFsuipc: as the real FSUIPC
+// in FS2004/FSX/P3D, where 0x66C0 is the free user area and starts at zero
+// (tests of clients that must also fly a real simulator).
+enum class HostFlavour { kSpacs, kPlainFsuipc };
+void initialize_offset_space(OffsetSpace& space, HostFlavour flavour = HostFlavour::kSpacs);
 
 // Host bookkeeping visible to clients: 0x330E counts the IPC applications seen
 // connecting (saturating at 255, as FSUIPC does).

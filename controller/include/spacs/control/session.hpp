@@ -143,6 +143,17 @@ class ControllerSession {
   double last_dt_s_ = 0.001;
   std::uint64_t steps_ = 0;
   std::uint64_t ticks_without_frame_ = 0;
+  // A plain FSUIPC host (FS2004/FSX/P3D with the real FSUIPC: 0x66C0 is not
+  // spacs's extension version) publishes no frame counter or sim time: in real
+  // time a frame is then a change of the state offsets, timed on this clock.
+  void synthesize_host_clock_frame() noexcept;
+  bool host_checked_ = false;
+  bool host_clock_ = false;
+  double host_ext_version_ = 0.0;
+  std::uint64_t host_fingerprint_ = 0;
+  std::uint32_t host_frames_ = 0;
+  double host_frame_time_s_ = 0.0;
+  std::int64_t host_clock_origin_ns_ = 0;
   bool holding_ = false;
   bool started_ = false;
   bool done_ = false;
