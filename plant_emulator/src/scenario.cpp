@@ -50,7 +50,7 @@ void read_initial(const JsonNode& n, InitialCondition& ic) {
 }
 
 void read_uncertainty(const JsonNode& n, UncertaintySpec& u) {
-  n.allow_only({"mass_pct", "inertia_pct", "aero_pct", "thrust_pct"});
+  n.allow_only({"mass_pct", "inertia_pct", "aero_pct", "thrust_pct", "factors"});
   u.mass_pct = pct(n, "mass_pct");
   u.inertia_pct = pct(n, "inertia_pct");
   u.thrust_pct = pct(n, "thrust_pct");
@@ -63,6 +63,22 @@ void read_uncertainty(const JsonNode& n, UncertaintySpec& u) {
       const char* groups[] = {"cx", "cy", "cz", "cl", "cm", "cn"};
       for (std::size_t i = 0; i < 6; ++i) u.aero_pct[i] = pct(*a, groups[i]);
     }
+  }
+  if (const auto f = n.optional_child("factors")) {
+    f->allow_only({"mass", "ixx", "iyy", "izz", "ixz", "thrust", "cx", "cy", "cz", "cl", "cm", "cn"});
+    // A factor scales a physical quantity: 0.1..10 keeps a typo (120 for 1.20) from flying.
+    const auto factor = [&](const char* key, std::optional<double>& out) {
+      if (f->has(key)) out = f->in_range(key, 0.1, 10.0);
+    };
+    FixedFactors& x = u.factors;
+    factor("mass", x.mass);
+    factor("ixx", x.ixx);
+    factor("iyy", x.iyy);
+    factor("izz", x.izz);
+    factor("ixz", x.ixz);
+    factor("thrust", x.thrust);
+    const char* groups[] = {"cx", "cy", "cz", "cl", "cm", "cn"};
+    for (std::size_t i = 0; i < 6; ++i) factor(groups[i], x.aero[i]);
   }
 }
 
@@ -244,6 +260,14 @@ Dispersion draw_dispersion(const UncertaintySpec& u, std::uint64_t seed) {
   d.ixz = factor(u.inertia_pct);
   for (std::size_t i = 0; i < 6; ++i) d.aero[i] = factor(u.aero_pct[i]);
   d.thrust = factor(u.thrust_pct);
+  const FixedFactors& x = u.factors;
+  d.mass = x.mass.value_or(d.mass);
+  d.ixx = x.ixx.value_or(d.ixx);
+  d.iyy = x.iyy.value_or(d.iyy);
+  d.izz = x.izz.value_or(d.izz);
+  d.ixz = x.ixz.value_or(d.ixz);
+  d.thrust = x.thrust.value_or(d.thrust);
+  for (std::size_t i = 0; i < 6; ++i) d.aero[i] = x.aero[i].value_or(d.aero[i]);
   return d;
 }
 

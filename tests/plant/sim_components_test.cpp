@@ -90,6 +90,32 @@ TEST(PlantDispersionTest, FactorsLieInTheBandAndFollowTheSeed) {
   EXPECT_NE(draw_dispersion(u, 7).aero, draw_dispersion(u, 8).aero);
 }
 
+// uncertainty.factors (campaign run files): a fixed group takes its value, the
+// other groups keep exactly the draw they had without it.
+TEST(PlantDispersionTest, FixedFactorsReplaceOnlyTheirGroups) {
+  const PlantScenario s = parse_plant_scenario(
+      R"({"seed": 11, "uncertainty": {"mass_pct": 20, "aero_pct": 25, "factors": {"mass": 1.07, "cm": 0.9}}})", "f.json");
+  UncertaintySpec drawn_only = s.uncertainty;
+  drawn_only.factors = {};
+  const Dispersion free = draw_dispersion(drawn_only, 11);
+  const Dispersion fixed = draw_dispersion(s.uncertainty, 11);
+  EXPECT_EQ(fixed.mass, 1.07);
+  EXPECT_EQ(fixed.aero[4], 0.9);
+  for (std::size_t i : {0u, 1u, 2u, 3u, 5u}) EXPECT_EQ(fixed.aero[i], free.aero[i]) << i;
+  EXPECT_NE(free.mass, 1.07);
+  const auto error = [](const char* text) {
+    try {
+      parse_plant_scenario(text, "f.json");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(parsed)");
+  };
+  EXPECT_THAT(error(R"({"uncertainty": {"factors": {"mass": 120}}})"),
+              ::testing::HasSubstr("f.json: uncertainty.factors.mass: must lie in [0.1"));
+  EXPECT_THAT(error(R"({"uncertainty": {"factors": {"cq": 1.0}}})"), ::testing::HasSubstr("uncertainty.factors"));
+}
+
 TEST(PlantDrydenTest, ScaleLengthsAndIntensitiesFollowMilF8785C) {
   TurbulenceSpec t;
   t.enabled = true;

@@ -46,12 +46,21 @@ struct InitialCondition {
   double origin_longitude_rad = 3.21 * 3.14159265358979323846 / 180.0;
 };
 
+// Fixed dispersion factors (1 = nominal) that replace the uniform draw of the
+// groups they name: what a Monte-Carlo campaign writes into each run's scenario
+// (its own distributions drawn), so that the run file alone reproduces the run.
+struct FixedFactors {
+  std::optional<double> mass, ixx, iyy, izz, ixz, thrust;
+  std::array<std::optional<double>, 6> aero{};  // cx, cy, cz, cl, cm, cn
+};
+
 // Uniform dispersions within +-pct % of nominal, drawn once per run from the seed.
 struct UncertaintySpec {
   double mass_pct = 0.0;
   double inertia_pct = 0.0;                // each of Ixx, Iyy, Izz, Ixz independently
   std::array<double, 6> aero_pct{};        // cx, cy, cz, cl, cm, cn coefficient groups
   double thrust_pct = 0.0;
+  FixedFactors factors;                    // `uncertainty.factors`: override the draw per group
 };
 
 struct WindSpec {
@@ -144,7 +153,9 @@ std::filesystem::path scenario_file(std::string_view name_or_path);
 PlantScenario load_plant_scenario(const std::filesystem::path& file);
 PlantScenario parse_plant_scenario(std::string_view json_text, const std::string& display_name);
 
-// The dispersion of one run: uniform factors in [1 - pct/100, 1 + pct/100].
+// The dispersion of one run: uniform factors in [1 - pct/100, 1 + pct/100],
+// then the fixed factors in place of the draws they name (the draw order stays
+// the same, so fixing one group does not move the others).
 Dispersion draw_dispersion(const UncertaintySpec& u, std::uint64_t seed);
 
 }  // namespace spacs::plant
