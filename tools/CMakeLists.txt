@@ -5,8 +5,16 @@ target_include_directories(spacs_tools_support PUBLIC cli)
 target_link_libraries(spacs_tools_support PUBLIC spacs::bridge spacs::plant spacs::plant_sim spacs::controller)
 spacs_target_warnings(spacs_tools_support)
 
+# Monte-Carlo campaigns: the file format, statistics and Slurm scripts, apart
+# from the command so that tests/tools/campaign_test.cpp links them directly.
+add_library(spacs_campaign STATIC cli/campaign_spec.cpp cli/campaign_summary.cpp cli/campaign_slurm.cpp)
+target_include_directories(spacs_campaign PUBLIC cli)
+target_link_libraries(spacs_campaign PUBLIC spacs::plant spacs::plant_sim spacs::controller nlohmann_json::nlohmann_json)
+spacs_target_warnings(spacs_campaign)
+
 add_executable(spacs
   cli/main.cpp
+  cli/campaign_command.cpp
   cli/offsets_command.cpp
   cli/run_command.cpp
   cli/run_support.cpp
@@ -16,7 +24,7 @@ add_executable(spacs
   cli/replay_command.cpp
   cli/watch_command.cpp)
 target_include_directories(spacs PRIVATE cli)
-target_link_libraries(spacs PRIVATE spacs_tools_support CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(spacs PRIVATE spacs_tools_support spacs_campaign CLI11::CLI11 nlohmann_json::nlohmann_json
                       spdlog::spdlog)
 target_compile_definitions(spacs PRIVATE SPACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 spacs_target_warnings(spacs)

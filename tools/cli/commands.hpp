@@ -14,6 +14,7 @@ using Action = std::function<int()>;
 void add_offsets_command(CLI::App& app, Action& action);
 void add_run_command(CLI::App& app, Action& action);  // run and demo
 void add_log_command(CLI::App& app, Action& action);
+void add_campaign_command(CLI::App& app, Action& action);  // campaign and campaign-worker
 // Subcommands of `spacs log`.
 void add_log_diff_command(CLI::App& log_cmd, Action& action);
 void add_log_replay_command(CLI::App& log_cmd, Action& action);
