@@ -86,6 +86,8 @@ TEST(Scenarios, EveryScenarioFileLoadsAndBuildsEveryStrategy) {
   const DesignModel model = DesignModel::load("su30mka", 24900.0);
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".json") continue;
+    // Campaign files (*-mc.json, doc/campaign.md) share the folder; tests/tools/campaign_test.cpp loads them.
+    if (e.path().stem().string().ends_with("-mc")) continue;
     SCOPED_TRACE(e.path().string());
     const ControllerScenario s = load_scenario(e.path());
     EXPECT_EQ(s.name, e.path().stem().string());
