@@ -61,6 +61,10 @@ else()
   install(TARGETS spacs-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
+if(NOT WIN32)
+  add_subdirectory(bindings)
+endif()
+
 install(DIRECTORY include/spacs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES include/c/FSUIPC_User.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS spacs_bridge spacs_fsuipc EXPORT spacsTargets)
