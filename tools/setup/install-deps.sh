@@ -9,7 +9,7 @@ set -euo pipefail
 core=(cmake g++ ninja-build pkg-config
       libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev
-      python3-numpy python3-matplotlib)
+      python3-numpy python3-matplotlib pybind11-dev python3-dev)
 full=(clang libclang-rt-14-dev
       mingw-w64 g++-mingw-w64-x86-64-posix wine64
       octave liboctave-dev)

@@ -1,0 +1,36 @@
+# The Python package `spacs`: _spacs (pybind11) plus the pure-Python files,
+# assembled in ${CMAKE_BINARY_DIR}/python/spacs so that tests run with
+# PYTHONPATH=<build>/python, and installed to PREFIX/${SPACS_PYTHON_INSTALL_DIR}/spacs.
+# The interpreter is Debian's /usr/bin/python3 (INTERFACES.md): the python3
+# first on PATH may be another one, without Debian's numpy.
+set(SPACS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter the spacs module is built for")
+set(SPACS_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where cmake --install puts the spacs package, relative to the prefix")
+
+if(NOT EXISTS ${SPACS_PYTHON})
+  message(STATUS "spacs: Python bindings skipped: no interpreter ${SPACS_PYTHON} (set SPACS_PYTHON)")
+  return()
+endif()
+set(PYTHON_EXECUTABLE ${SPACS_PYTHON} CACHE FILEPATH "" FORCE)
+find_package(pybind11 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(STATUS "spacs: Python bindings skipped: pybind11 not found (apt-get install pybind11-dev)")
+  return()
+endif()
+message(STATUS "spacs: Python bindings for ${SPACS_PYTHON} (pybind11 ${pybind11_VERSION})")
+
+set(SPACS_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
+pybind11_add_module(spacs_python MODULE module.cpp)
+set_target_properties(spacs_python PROPERTIES OUTPUT_NAME _spacs
+                      LIBRARY_OUTPUT_DIRECTORY ${SPACS_PYTHON_BUILD_DIR}/spacs)
+target_link_libraries(spacs_python PRIVATE spacs_bindings_core)
+spacs_target_warnings(spacs_python)
+
+set(py_sources spacs/__init__.py spacs/log.py)
+foreach(source ${py_sources})
+  configure_file(${source} ${SPACS_PYTHON_BUILD_DIR}/${source} COPYONLY)
+endforeach()
+
+install(TARGETS spacs_python LIBRARY DESTINATION ${SPACS_PYTHON_INSTALL_DIR}/spacs)
+install(FILES ${py_sources} DESTINATION ${SPACS_PYTHON_INSTALL_DIR}/spacs)
+install(FILES examples/pitch_hold.py DESTINATION ${CMAKE_INSTALL_DATADIR}/spacs/examples/python)

@@ -1,0 +1,22 @@
+# Tests of bridge/bindings: Python (ctest names contain "python", fast tier)
+# and Octave/MEX (names contain "octave", labelled "full": the extended tier,
+# tools/test-full.sh). Registered only when the binding itself is built.
+set(bindings_env
+  SPACS_BIN_DIR=${CMAKE_BINARY_DIR}/bin
+  SPACS_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  SPACS_FSUIPC=)
+
+if(TARGET spacs_python)
+  # name, unittest module, labels, timeout (s)
+  foreach(spec "client;test_client;unit" "log;test_log;unit" "pitch_hold_flight;test_pitch_hold;integration")
+    list(GET spec 0 name)
+    list(GET spec 1 module)
+    list(GET spec 2 label)
+    add_test(NAME python_${name}
+             COMMAND ${SPACS_PYTHON} -m unittest -v ${module}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_${name} PROPERTIES
+      LABELS "python;${label}" TIMEOUT 180
+      ENVIRONMENT "PYTHONPATH=${SPACS_PYTHON_BUILD_DIR};${bindings_env}")
+  endforeach()
+endif()
