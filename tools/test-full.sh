@@ -5,6 +5,7 @@
 #   2. ThreadSanitizer build (preset tsan), concurrency and integration tests
 #   3. Windows cross-build (preset mingw) and its tests under Wine
 #   4. libFuzzer targets (preset fuzz), 30 s each on their seed corpora
+#   5. Octave/MEX tests of the default build (ctest label octave)
 # usage: test-full.sh BUILD_DIR
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -29,3 +30,4 @@ stage "wine tests" tests/win32/run_wine_tests.sh build/mingw/bin "$1/bin"
 stage "fuzz build" cmake --preset fuzz >/dev/null
 stage "fuzz build" cmake --build --preset fuzz -j "$jobs"
 stage "fuzz smoke" tests/fuzz/run_fuzz.sh build/fuzz "${SPACS_FUZZ_SECONDS:-30}"
+stage "octave tests" ctest --test-dir "$1" -L octave --no-tests=error --output-on-failure

@@ -20,3 +20,16 @@ if(TARGET spacs_python)
       ENVIRONMENT "PYTHONPATH=${SPACS_PYTHON_BUILD_DIR};${bindings_env}")
   endforeach()
 endif()
+
+if(TARGET spacs_mex)
+  add_test(NAME octave_mex_roundtrip
+           COMMAND ${SPACS_OCTAVE} -q --no-init-file --eval
+                   "addpath('${SPACS_MATLAB_BUILD_DIR}'); test_mex_roundtrip"
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/octave)
+  add_test(NAME octave_pitch_hold_flight
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/octave/pitch_hold_flight.sh ${CMAKE_BINARY_DIR}/bin
+                   ${SPACS_OCTAVE} ${SPACS_MATLAB_BUILD_DIR}
+                   ${PROJECT_SOURCE_DIR}/bridge/bindings/matlab/examples)
+  set_tests_properties(octave_mex_roundtrip octave_pitch_hold_flight PROPERTIES
+    LABELS "full;octave" TIMEOUT 180 ENVIRONMENT "${bindings_env}")
+endif()
