@@ -19,6 +19,11 @@ if(TARGET spacs_python)
       LABELS "python;${label}" TIMEOUT 180
       ENVIRONMENT "PYTHONPATH=${SPACS_PYTHON_BUILD_DIR};${bindings_env}")
   endforeach()
+  add_test(NAME python_installed_import
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/installed_import.sh ${CMAKE_BINARY_DIR}
+                   ${SPACS_PYTHON} ${SPACS_PYTHON_INSTALL_DIR})
+  set_tests_properties(python_installed_import PROPERTIES LABELS "python;integration" TIMEOUT 300
+                       ENVIRONMENT "${bindings_env}")
 endif()
 
 if(TARGET spacs_mex)
