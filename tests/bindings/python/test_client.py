@@ -183,6 +183,28 @@ class LockstepTest(unittest.TestCase):
         # Written at t = 0 and at t = 1 s: the host counts client writes to 0x310A.
         self.assertEqual((disconnect_writes[0], disconnect_writes[-1]), (1.0, 2.0))
 
+    def test_a_finished_earlier_run_is_not_mistaken_for_a_new_one(self):
+        uri = local_uri(self)
+        with spacs.connect(uri, role="simulator") as sim, spacs.connect(uri) as fs:
+            # What a finished plant leaves behind: its last frame, stopped.
+            for key, value in (("spacs_sim_status", 16.0), ("spacs_lockstep_frame", 8001.0)):
+                sim.write(key, value)
+
+            def next_run():  # two frames, the second one the last
+                time.sleep(0.3)
+                for k, status in ((1, 0.0), (2, 16.0)):
+                    sim.queue_write("spacs_sim_status", status)
+                    sim.queue_write("spacs_sim_time", (k - 1) * 0.001)
+                    sim.queue_write("spacs_lockstep_frame", float(k))
+                    sim.process()
+                    sim.wait_doorbell("spacs_lockstep_ack", k - 1, timeout_s=5)
+
+            thread = threading.Thread(target=next_run)
+            thread.start()
+            numbers = [frame.number for frame in fs.lockstep_frames(timeout_s=5)]
+            thread.join(5)
+            self.assertEqual(numbers, [1, 2])
+
     def test_step_without_a_frame_is_refused(self):
         with spacs.connect(local_uri(self)) as fs:
             with self.assertRaisesRegex(RuntimeError, "no frame waiting|there is none"):

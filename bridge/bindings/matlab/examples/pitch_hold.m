@@ -23,6 +23,9 @@ function result = pitch_hold(uri, pitch_deg)
     k = spacs_wait_frame(h, k, 10);
     frames = frames + 1;
     x = spacs_read(h, reads);
+    if frames == 1 && bitand(x(2), STOPPED)
+      frames = 0; continue;                    % the last frame of an earlier run: wait for the next
+    end
     t = x(1); theta = x(3); phi = x(4);
     if frames == 1
       if nargin < 2, theta_ref = theta; else, theta_ref = pitch_deg * pi / 180; end

@@ -160,7 +160,7 @@ class Client:
         """
         self._refuse_pending("lockstep_frames")
         reads = list(reads)
-        seen = 0
+        seen, first = 0, True
         self._disconnect = None if disconnect is None else [int(disconnect), None]
         while True:
             seen = self.wait_doorbell("spacs_lockstep_frame", seen, timeout_s)
@@ -168,6 +168,9 @@ class Client:
                 self._s.queue_read(key)
             values = self._s.process()
             frame = Frame(seen, values[0], int(values[1]), dict(zip(reads, values[2:])))
+            if first and frame.stopped:
+                continue  # the last frame of an earlier run on this host: wait for the next run
+            first = False
             self._frame = frame
             yield frame
             if self._frame is frame:
