@@ -32,6 +32,14 @@ class Bridge:
         self.uri = f"shm://{self.instance}"
         self.proc = subprocess.Popen([program("spacs-bridge"), "--instance", self.instance, *args],
                                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        try:
+            self._wait_ready()
+        except BaseException:
+            self.proc.kill()  # __exit__ will not run: do not leave a daemon behind
+            self.proc.wait()
+            raise
+
+    def _wait_ready(self):
         deadline = time.monotonic() + 10
         while not os.path.exists(f"/dev/shm/spacs-{self.instance}"):
             if self.proc.poll() is not None or time.monotonic() > deadline:
