@@ -190,9 +190,20 @@ int run_simulator(const RunOptions& o) {
     spdlog::info("signal received: stopping at frame {} (t = {} s)", sim.frame(), sim.time_s());
     if (sim.stop() == StepStatus::kHostLost) return host_lost(sim, "stopping at");
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  spdlog::info("done: {} frames, {:.3f} s simulated in {:.3f} s ({:.1f}x real time){}", sim.frame(), sim.time_s(),
-               wall_s, wall_s > 0 ? sim.time_s() / wall_s : 0.0,
+  const auto end = std::chrono::steady_clock::now();
+  const double wall_s = std::chrono::duration<double>(end - wall_start).count();
+  // Lockstep also from the controller's first acknowledgement: the loop's own
+  // speed, without the trim and the controller's start (spacs-bench reads it).
+  std::string loop_speed;
+  if (mode == offsets::SimMode::kLockstep && pace_origin != wall_start) {
+    const double loop_wall_s = std::chrono::duration<double>(end - pace_origin).count();
+    if (loop_wall_s > 0) {
+      loop_speed = fmt::format("; loop {:.1f}x real time from the first acknowledgement",
+                               (sim.time_s() - pace_origin_sim_s) / loop_wall_s);
+    }
+  }
+  spdlog::info("done: {} frames, {:.3f} s simulated in {:.3f} s ({:.1f}x real time{}){}", sim.frame(), sim.time_s(),
+               wall_s, wall_s > 0 ? sim.time_s() / wall_s : 0.0, loop_speed,
                overruns > 0 ? ", " + std::to_string(overruns) + " pacing overruns" : std::string());
   if ((sim.status_bits() & offsets::kSimCrashed) != 0) spdlog::warn("the aircraft hit the ground");
   if ((sim.status_bits() & offsets::kSimDiverged) != 0) spdlog::warn("the simulation diverged (non-finite state)");

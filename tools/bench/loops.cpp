@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <thread>
 
@@ -68,18 +69,21 @@ double lockstep_3proc_rtf(const BenchConfig& c, const StrategyCase& k) {
                                  {"--fsuipc", "shm://" + instance, "--lockstep", "--scenario", scenario, "--strategy",
                                   k.strategy},
                                  prefix + "-controller.log");
-  const offsets::OffsetEntry& time_entry = offsets::entry(offsets::OffsetId::kSpacsSimTime);
-  const bridge::OffsetSpace& space = attached.mapping->segment().space;
-  std::vector<std::pair<std::int64_t, double>> samples;
-  while (!controller.poll()) {
-    samples.emplace_back(now_ns(), offsets::decode(time_entry, space.at(time_entry.address)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    if (plant.poll()) break;
-  }
-  controller.stop(SIGTERM, std::chrono::seconds(2));
-  plant.stop(SIGTERM, std::chrono::seconds(2));
+  // The plant times the loop itself, from the controller's first
+  // acknowledgement to its last frame. (Sampling the sim time from here every
+  // few milliseconds, as an earlier version did, was a fourth process waking
+  // 500 times a second on a 2-core machine where plant and controller each
+  // spin for the other: it cost the loop a third of its speed.)
+  while (!controller.poll() && !plant.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  controller.stop(SIGTERM, std::chrono::seconds(5));
+  plant.stop(SIGTERM, std::chrono::seconds(5));
   bridge_process.stop(SIGTERM, std::chrono::seconds(5));
-  return windowed_rtf(samples, c.quick ? 1.0 : 2.0);
+  std::ifstream log(prefix + "-plant.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const std::string key = "; loop ";
+  const std::size_t at = text.rfind(key);
+  if (at == std::string::npos) throw std::runtime_error(prefix + "-plant.log: the plant did not report its loop speed");
+  return std::stod(text.substr(at + key.size()));
 }
 
 struct LocalFigures {
