@@ -1,27 +1,29 @@
 // Counts heap allocations in spacs-bench, so that allocations_per_step is
 // counted, not assumed: every operator new in this process goes through here.
-#include <atomic>
+// The count is per thread: the hot path is the loop's thread, and an
+// in-process run's recorder thread (which drains the ring off the hot path,
+// and may grow its write buffer now and then) must not be charged to it.
 #include <cstdlib>
 #include <new>
 
 #include "bench.hpp"
 
 namespace {
-std::atomic<std::uint64_t> g_allocations{0};
+thread_local std::uint64_t t_allocations = 0;
 }
 
 namespace spacs::bench {
-std::uint64_t allocations() { return g_allocations.load(std::memory_order_relaxed); }
+std::uint64_t allocations() { return t_allocations; }
 }  // namespace spacs::bench
 
 void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) { return operator new(n); }
 void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   const std::size_t align = static_cast<std::size_t>(a);
   if (void* p = std::aligned_alloc(align, (n + align - 1) / align * align)) return p;
   throw std::bad_alloc();

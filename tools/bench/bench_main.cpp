@@ -54,7 +54,7 @@ nlohmann::json machine() {
 void print_table(const nlohmann::json& j) {
   auto row = [&](const char* key, const char* target, const char* unit) {
     if (!j.contains(key)) return;
-    std::printf("  %-34s %12.3f %-6s %s\n", key, j[key].get<double>(), unit, target);
+    std::printf("  %-34s %12.4g %-6s %s\n", key, j[key].get<double>(), unit, target);
   };
   std::printf("spacs bench on %s (%ld cores, %s)\n", j["machine"]["cpu"].get<std::string>().c_str(),
               j["machine"]["cores"].get<long>(), j["machine"]["kernel"].get<std::string>().c_str());
