@@ -112,6 +112,16 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
 
+  // The segment exists (clients can see it, supervisors may signal us) before
+  // the Asio signal_set is listening: block the stop signals until it is, so a
+  // SIGTERM in that window is an orderly stop, not death by the default action.
+  // Threads started meanwhile (recorder, tcp) inherit the mask and never take them.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   try {
     const auto metadata = nlohmann::json::parse(options.record_metadata, nullptr, false);
     if (metadata.is_discarded() || !metadata.is_object()) {
@@ -126,6 +136,7 @@ int main(int argc, char** argv) {
     if (daemon.tcp_port() != 0) spdlog::info("listening for tcp clients on port {}", daemon.tcp_port());
     if (!options.upstream.empty()) spdlog::info("forwarding every batch to {}", options.upstream);
     Server server(daemon, !options.record_path.empty());
+    pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);  // a pending one is handled now
     server.run();
     daemon.stop();
     log_statistics(daemon.statistics(), "exit", !options.record_path.empty());

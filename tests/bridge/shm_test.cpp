@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <thread>
 
 #include "daemon_process.hpp"
 #include "spacs/bridge/client.hpp"
@@ -134,6 +136,21 @@ TEST_F(ShmTest, KilledDaemonTurnsCallsIntoErrorsWithinTwoSeconds) {
   }
   EXPECT_EQ(status, Status::kTimeout);
   EXPECT_LT(seconds_since(t0), 2.0);
+}
+
+// A supervisor may signal the daemon as soon as its segment appears, before
+// it has started listening for signals: that must still be an orderly stop.
+TEST(ShmDaemonStartTest, ASigtermRightAfterTheSegmentAppearsIsAnOrderlyStop) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const std::string instance = unique_instance("earlyterm");
+    DaemonProcess daemon(instance, /*wait_ready=*/false);
+    const std::string path = "/dev/shm/" + shm::segment_name(instance);
+    for (int i = 0; i < 5000 && ::access(path.c_str(), F_OK) != 0; ++i) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    ASSERT_EQ(::access(path.c_str(), F_OK), 0) << daemon.log();
+    daemon.signal(SIGTERM);
+    EXPECT_EQ(daemon.wait(), 0) << "attempt " << attempt << ": " << daemon.log();
+    EXPECT_NE(::access(path.c_str(), F_OK), 0) << "the segment is removed";
+  }
 }
 
 TEST_F(ShmTest, SecondDaemonRefusesALiveInstance) {
