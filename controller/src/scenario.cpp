@@ -416,7 +416,12 @@ ControllerScenario load_scenario(const std::filesystem::path& file) {
     Reader lf = c.sub("link_faults");
     lf.allow({"seed", "drop_probability", "delay_probability", "delay_ms", "duplicate_probability", "freezes"});
     bridge::LinkFaultSchedule& q = s.link_faults;
-    q.seed = static_cast<std::uint64_t>(lf.nonneg("seed", static_cast<double>(s.seed)));
+    q.seed = s.seed;
+    if (lf.has("seed")) {
+      // All 64 bits: a double would round seeds beyond 2^53.
+      if (!lf.raw("seed").is_number_unsigned()) lf.fail("seed", "expected a non-negative integer");
+      q.seed = lf.raw("seed").get<std::uint64_t>();
+    }
     const auto probability = [&](const char* key) {
       const double p = lf.nonneg(key, 0.0);
       if (p > 1.0) lf.fail(key, "a probability must lie in [0, 1], got " + std::to_string(p));

@@ -125,7 +125,32 @@ TEST(Scenarios, ErrorsNameTheFileTheFieldAndTheProblem) {
                "unknown metric");
   expect_error(R"({"controller": {"limits": {"surface_degs": 3}}})", "controller.limits.surface_degs", "unknown key");
   expect_error(R"({"controller": )", "bad.json", "not valid JSON");
+  expect_error(R"({"controller": {"link_faults": {"drop_probability": 1.5}}})",
+               "controller.link_faults.drop_probability", "[0, 1]");
+  expect_error(R"({"controller": {"link_faults": {"drop_probability": 0.6, "duplicate_probability": 0.6}}})",
+               "controller.link_faults", "must not exceed 1");
+  expect_error(R"({"controller": {"link_faults": {"seed": -3}}})", "controller.link_faults.seed",
+               "non-negative integer");
+  expect_error(R"({"controller": {"link_faults": {"freezes": [{"start_s": 1}]}}})",
+               "controller.link_faults.freezes[0]", "start_s and duration_s");
+  expect_error(R"({"controller": {"link_faults": {"drops": 0.1}}})", "controller.link_faults.drops", "unknown key");
   std::filesystem::remove_all(dir);
+}
+
+TEST(Scenarios, LinkFaultsKeepEverySeedBit) {
+  const auto f = std::filesystem::temp_directory_path() / ("spacs-lf-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(f) << R"({"seed": 4, "controller": {"link_faults": {"seed": 18446744073709551557, "delay_ms": 3,
+                         "delay_probability": 0.5, "freezes": [{"start_s": 2, "duration_s": 0.25}]}}})";
+  const ControllerScenario s = load_scenario(f);
+  std::filesystem::remove(f);
+  EXPECT_EQ(s.link_faults.seed, 18446744073709551557ull);  // the largest 64-bit prime: no double holds it
+  EXPECT_DOUBLE_EQ(s.link_faults.delay_s, 0.003);
+  ASSERT_EQ(s.link_faults.freezes.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.link_faults.freezes[0].duration_s, 0.25);
+  EXPECT_TRUE(s.link_faults.any());
+  std::ofstream(f) << R"({"seed": 4, "controller": {"link_faults": {"drop_probability": 0.1}}})";
+  EXPECT_EQ(load_scenario(f).link_faults.seed, 4u);  // default: the scenario's seed
+  std::filesystem::remove(f);
 }
 
 TEST(Scenarios, NamesResolveThroughTheDataRoot) {
