@@ -175,10 +175,28 @@ void ControllerSession::fail_status(const char* what, Status s) noexcept {
 }
 
 namespace {
-// How often a timed-out batch is sent again before the session gives up on
-// it: ten lost messages in a row are a dead link, not a transient.
+// How many timed-out batches in a row (FSUIPC_ERR_TIMEOUT: a lost message, or
+// a host that stopped answering; shm says so once the daemon's heartbeat is 1 s
+// old) the session takes as transient: the tenth is a dead link.
 constexpr int kTransientTries = 10;
 }  // namespace
+
+ControllerSession::Io ControllerSession::classify(Status s) noexcept {
+  if (s == Status::kOk) {
+    consecutive_timeouts_ = 0;
+    return Io::kOk;
+  }
+  if (s != Status::kTimeout) {
+    fail_status("bridge lost", s);
+    return Io::kFatal;
+  }
+  metrics_->note_link_timeout();
+  if (++consecutive_timeouts_ < kTransientTries) return Io::kTransient;
+  std::snprintf(failure_buf_, sizeof failure_buf_, "bridge lost: FSUIPC_ERR_TIMEOUT (%d batches in a row timed out)",
+                consecutive_timeouts_);
+  fail(failure_buf_);
+  return Io::kFatal;
+}
 
 ControllerSession::Result ControllerSession::fail_plant_silent() noexcept {
   const int n = std::snprintf(failure_buf_, sizeof failure_buf_,
@@ -219,14 +237,11 @@ ControllerSession::Io ControllerSession::read_frame(int tries) noexcept {
         }
       }
       if (host_clock_) synthesize_host_clock_frame();
+      consecutive_timeouts_ = 0;
       return Io::kOk;
     }
-    if (s != Status::kTimeout) {
-      fail_status("bridge lost", s);
-      return Io::kFatal;
-    }
-    metrics_->note_link_timeout();
     raw_.frame = frame_before;  // a failed batch delivers nothing
+    if (classify(s) == Io::kFatal) return Io::kFatal;
   }
   return Io::kTransient;
 }
@@ -299,18 +314,11 @@ ControllerSession::Io ControllerSession::write_commands(std::uint32_t ack_frame)
   // message is harmless, so a timed-out batch is queued and sent again at once.
   for (int i = 0; i < kTransientTries; ++i) {
     queue_commands(ack_frame, refresh);
-    const Status s = client_.process();
-    if (s == Status::kOk) {
-      if (refresh) next_disconnect_refresh_s_ = state_.time_s + scenario_.disconnect_refresh_s;
-      return Io::kOk;
-    }
-    if (s != Status::kTimeout) {
-      fail_status("bridge lost", s);
-      return Io::kFatal;
-    }
-    metrics_->note_link_timeout();
+    const Io io = classify(client_.process());
+    if (io == Io::kOk && refresh) next_disconnect_refresh_s_ = state_.time_s + scenario_.disconnect_refresh_s;
+    if (io != Io::kTransient) return io;
   }
-  return Io::kTransient;
+  return Io::kTransient;  // not reached: the tenth timeout in a row is fatal
 }
 
 ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexcept {
@@ -400,16 +408,7 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
   }
   metrics_->add(state_, ref_, out_.telemetry);
   ++steps_;
-  if (const Io io = write_commands(frame); io == Io::kFatal) {
-    return Result::kFailed;
-  } else if (io == Io::kTransient && options_.lockstep) {
-    // Realtime resends the commands next tick; in lockstep the ack is what the
-    // plant waits for, and the link has lost it kTransientTries times in a row.
-    std::snprintf(failure_buf_, sizeof failure_buf_,
-                  "the host did not take the commands for frame %u: %d timeouts in a row", frame, kTransientTries);
-    fail(failure_buf_);
-    return Result::kFailed;
-  }
+  if (write_commands(frame) == Io::kFatal) return Result::kFailed;
   write_telemetry();
   const bool stopped = (raw_.sim_status != 0.0) && ((static_cast<unsigned>(raw_.sim_status) & offsets::kSimStopped) != 0);
   if (stopped || state_.time_s >= scenario_.duration_s - 0.5 * dt) done_ = true;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "spacs/bridge/fault_link.hpp"
 #include "spacs/bridge/local_transport.hpp"
 #include "spacs/control/session.hpp"
 #include "spacs/offsets/geodesy.hpp"
@@ -260,6 +261,45 @@ TEST(ControllerSession, FliesAPlainFsuipcHostOnItsOwnClock) {
   EXPECT_GT(holds, 0);
   EXPECT_EQ(r, ControllerSession::Result::kFailed);
   EXPECT_NE(session.failure().find("plant stopped publishing frames"), std::string::npos) << session.failure();
+}
+
+// Timeouts are transient until the tenth in a row: a link that loses every
+// batch (as shm answers a killed daemon once its heartbeat is 1 s old) is a
+// lost bridge, named as such, in lockstep at once and in real time in 10 ticks.
+TEST(ControllerSession, TenTimeoutsInARowAreALostBridge) {
+  for (const bool lockstep : {true, false}) {
+    const std::string uri = testing::unique_local_uri("deadlink");
+    ScriptedPlant plant(uri);
+    bridge::ConnectOptions o;
+    o.application_name = "spacs-controller";
+    bridge::LinkFaultSchedule all_lost;
+    all_lost.drop_probability = 1.0;
+    auto link = std::make_unique<bridge::FaultyLink>(bridge::open_connection(uri, o).connection, all_lost);
+    bridge::FaultyLink& faults = *link;
+    bridge::FsuipcClient ctl(std::move(link));
+    ASSERT_EQ(ctl.handshake(), bridge::Status::kOk);
+    SessionOptions opt;
+    opt.lockstep = lockstep;
+    ControllerSession session(load_scenario(std::string("herbst-case1")), opt, ctl);
+    plant.publish(1, 0.0);
+    ASSERT_EQ(lockstep ? session.wait_for_frame(std::chrono::milliseconds(100)) : session.tick(),
+              ControllerSession::Result::kStepped);
+    faults.arm();
+    plant.publish(2, 0.001);
+    ControllerSession::Result r = ControllerSession::Result::kIdle;
+    int calls = 0;
+    while (r != ControllerSession::Result::kFailed && calls < 100) {
+      r = lockstep ? session.wait_for_frame(std::chrono::milliseconds(100)) : session.tick();
+      ++calls;
+    }
+    EXPECT_EQ(r, ControllerSession::Result::kFailed) << (lockstep ? "lockstep" : "realtime");
+    EXPECT_EQ(calls, lockstep ? 1 : 10);
+    EXPECT_EQ(faults.counts().dropped, 10u);
+    EXPECT_NE(session.failure().find("bridge lost: FSUIPC_ERR_TIMEOUT (10 batches in a row timed out)"),
+              std::string::npos)
+        << session.failure();
+    EXPECT_EQ(session.finish().link_timeouts, 10u);
+  }
 }
 
 TEST(ControllerSession, SameSeedGivesBitIdenticalCommands) {

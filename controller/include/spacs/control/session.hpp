@@ -108,11 +108,14 @@ class ControllerSession {
 
  private:
   // A batch's outcome: kTimeout from the host is transient (a lost message, a
-  // lock held too long: retried, counted in link_timeouts); anything else
-  // that is not kOk means the host is gone (fatal, failed_ set).
+  // lock held too long: retried, counted in link_timeouts) up to the tenth in
+  // a row, which is a lost host; anything else that is not kOk means the host
+  // is gone (fatal, failed_ set).
   enum class Io { kOk, kTransient, kFatal };
   Result handle_frame(bool have_new_frame) noexcept;
   Io read_frame(int tries) noexcept;
+  Io classify(bridge::Status s) noexcept;  // counts timeouts; the tenth in a row is fatal
+  int consecutive_timeouts_ = 0;
   Result fail_plant_silent() noexcept;  // the dead-frame watchdog fired
   void queue_commands(std::uint32_t ack_frame, bool refresh_disconnect) noexcept;
   Io write_commands(std::uint32_t ack_frame) noexcept;
