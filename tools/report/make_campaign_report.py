@@ -11,9 +11,7 @@ with the figures embedded (self-contained) and each as report_*.png beside it.
 Runs on Debian's python3 with numpy and matplotlib (nothing from PyPI).
 """
 
-import base64
 import html
-import io
 import json
 import os
 import sys
@@ -23,6 +21,9 @@ import matplotlib
 matplotlib.use("Agg")  # headless: no display on CI machines
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from make_report import figure_to_png  # noqa: E402  (the run report's: same size and embedding)
 
 # Shown even without an envelope on them: what a reader of a campaign asks first.
 HEADLINE = ["max_alpha_deg", "max_abs_beta_deg", "max_attitude_error_deg", "max_abs_elevator_deg",
@@ -35,16 +36,6 @@ def load_json(path):
             return json.load(f)
     except (OSError, ValueError):
         return None
-
-
-def figure_to_png(fig, path):
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    png = buf.getvalue()
-    with open(path, "wb") as f:
-        f.write(png)
-    return base64.b64encode(png).decode("ascii")
 
 
 def envelope_value(metrics, name):
