@@ -191,10 +191,12 @@ void BridgeDaemon::serve_requests() {
                                std::string_view(slot.name.data()), &announced_epoch_[i]};
       const Status status = handle_batch(batch, origin);
       slot.reply_status = static_cast<std::uint32_t>(status);
+      // Counted before the answer is published: a client that has its reply
+      // and asks for the statistics (SIGUSR1) must find its batch counted.
+      serviced_.fetch_add(1, std::memory_order_relaxed);
       atomic(slot.request_state).store(static_cast<std::uint32_t>(RequestState::kAnswered),
                                        std::memory_order_seq_cst);
       wake_waiters({&slot.request_state, &slot.request_waiters, true});
-      serviced_.fetch_add(1, std::memory_order_relaxed);
     }
     std::uint32_t now = 0;
     wait_for_change({&seg.header.service_doorbell, &seg.header.service_waiters, true}, seen,
