@@ -415,6 +415,15 @@ ControllerSession::Result ControllerSession::handle_frame(bool new_frame) noexce
   return done_ ? Result::kDone : Result::kStepped;
 }
 
+bool ControllerSession::skip_finished_runs_frame() noexcept {
+  // Before the first frame, a frame marked stopped is what the previous run's
+  // plant left on a reused bridge: not ours to fly (it would end this run at
+  // once). Remember it, so the doorbell wait waits for the new plant's frame 1.
+  if (started_ || (static_cast<unsigned>(raw_.sim_status) & offsets::kSimStopped) == 0) return false;
+  last_frame_ = static_cast<std::uint32_t>(raw_.frame);
+  return true;
+}
+
 ControllerSession::Result ControllerSession::poll() noexcept {
   if (done_) return failed_ ? Result::kFailed : Result::kDone;
   std::uint32_t now = 0;
@@ -429,6 +438,7 @@ ControllerSession::Result ControllerSession::poll() noexcept {
   }
   const auto frame = static_cast<std::uint32_t>(raw_.frame);
   if (frame == last_frame_ && started_) return Result::kIdle;
+  if (skip_finished_runs_frame()) return Result::kIdle;
   last_frame_wall_ns_ = bridge::monotonic_ns();
   return handle_frame(true);
 }
@@ -464,6 +474,7 @@ ControllerSession::Result ControllerSession::wait_for_frame(std::chrono::nanosec
     return io == Io::kFatal ? Result::kFailed : Result::kIdle;  // transient: the doorbell still differs next time
   }
   if (static_cast<std::uint32_t>(raw_.frame) == last_frame_ && started_) return Result::kIdle;
+  if (skip_finished_runs_frame()) return Result::kIdle;
   last_frame_wall_ns_ = bridge::monotonic_ns();
   return handle_frame(true);
 }
@@ -474,6 +485,7 @@ ControllerSession::Result ControllerSession::tick() noexcept {
   if (io == Io::kFatal) return Result::kFailed;
   const auto frame = static_cast<std::uint32_t>(raw_.frame);
   if (io == Io::kTransient) return handle_frame(false);
+  if (skip_finished_runs_frame()) return handle_frame(false) == Result::kFailed ? Result::kFailed : Result::kIdle;
   const bool fresh = frame != 0 && (frame != last_frame_ || !started_);
   if (!started_ && !fresh) {
     // Nothing published yet: wait for the first frame within dead_after_s.

@@ -11,6 +11,7 @@
 #include "spacs/bridge/local_transport.hpp"
 #include "spacs/control/session.hpp"
 #include "spacs/offsets/geodesy.hpp"
+#include "spacs/offsets/well_known.hpp"
 #include "support/closed_loop.hpp"
 
 namespace spacs::control {
@@ -266,6 +267,33 @@ TEST(ControllerSession, FliesAPlainFsuipcHostOnItsOwnClock) {
 // Timeouts are transient until the tenth in a row: a link that loses every
 // batch (as shm answers a killed daemon once its heartbeat is 1 s old) is a
 // lost bridge, named as such, in lockstep at once and in real time in 10 ticks.
+// A reused bridge still holds the previous run's last frame, marked stopped.
+// A controller that starts before the new plant's first frame must wait for
+// it, not take the old one and end at once (seen under Wine: the second
+// flight on one bridge ended before its plant began).
+TEST(ControllerSession, WaitsForTheNewRunNotTheLastFrameOfTheOldOne) {
+  for (const bool lockstep : {true, false}) {
+    const std::string uri = testing::unique_local_uri("reused");
+    ScriptedPlant plant(uri);
+    plant.client->write(OffsetId::kSpacsSimStatus, static_cast<double>(offsets::kSimStopped));
+    plant.publish(4001, 4.0);  // the old run's final frame
+    auto ctl = controller_client(uri);
+    SessionOptions opt;
+    opt.lockstep = lockstep;
+    ControllerSession session(load_scenario(std::string("herbst-case1")), opt, *ctl);
+    for (int i = 0; i < 5; ++i) {
+      const auto r = lockstep ? session.wait_for_frame(std::chrono::milliseconds(20)) : session.tick();
+      ASSERT_EQ(r, ControllerSession::Result::kIdle) << (lockstep ? "lockstep" : "realtime") << " call " << i;
+    }
+    EXPECT_FALSE(session.done());
+    plant.client->write(OffsetId::kSpacsSimStatus, 0.0);
+    plant.publish(1, 0.0);  // the new run
+    EXPECT_EQ(lockstep ? session.wait_for_frame(std::chrono::milliseconds(100)) : session.tick(),
+              ControllerSession::Result::kStepped);
+    EXPECT_EQ(session.steps(), 1u);
+  }
+}
+
 TEST(ControllerSession, TenTimeoutsInARowAreALostBridge) {
   for (const bool lockstep : {true, false}) {
     const std::string uri = testing::unique_local_uri("deadlink");

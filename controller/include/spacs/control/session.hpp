@@ -115,6 +115,7 @@ class ControllerSession {
   Result handle_frame(bool have_new_frame) noexcept;
   Io read_frame(int tries) noexcept;
   Io classify(bridge::Status s) noexcept;  // counts timeouts; the tenth in a row is fatal
+  bool skip_finished_runs_frame() noexcept;  // a stopped frame before the first: an earlier run's
   int consecutive_timeouts_ = 0;
   Result fail_plant_silent() noexcept;  // the dead-frame watchdog fired
   void queue_commands(std::uint32_t ack_frame, bool refresh_disconnect) noexcept;
