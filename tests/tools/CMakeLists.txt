@@ -4,14 +4,7 @@ set_tests_properties(tools_log_cli PROPERTIES LABELS integration TIMEOUT 60)
 
 # 16 clients at 1 kHz for 10 s: nothing lost or corrupted, fair service.
 # A longer run: build/bin/spacs-load --clients 16 --seconds 600 (README "Reliability").
-# Under a sanitizer (TSan slows everything ~10x) at 250 Hz: the races are what
-# that build looks for, and at 1 kHz its slowed recorder cannot keep up (gaps).
-set(spacs_load_rate_hz 1000)
-if(SPACS_SANITIZE)
-  set(spacs_load_rate_hz 250)
-endif()
-add_test(NAME tools_load_16_clients
-         COMMAND $<TARGET_FILE:spacs-load> --clients 16 --seconds 10 --rate-hz ${spacs_load_rate_hz})
+add_test(NAME tools_load_16_clients COMMAND $<TARGET_FILE:spacs-load> --clients 16 --seconds 10)
 set_tests_properties(tools_load_16_clients PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
 
 # Monte-Carlo campaigns (issue 9): the file format, seeds, statistics and Slurm
