@@ -27,7 +27,10 @@ struct ScriptedPlant {
     auto opened = bridge::FsuipcClient::open(uri, o);
     client = std::move(opened.client);
   }
-  void publish(std::uint32_t frame, double t) {
+  explicit ScriptedPlant(std::unique_ptr<bridge::FsuipcClient> c) : client(std::move(c)) {}
+  // The state a simulator writes each frame (level flight north at 200 m/s),
+  // queued; publish() adds spacs's frame words and sends the batch.
+  void queue_state(double t) {
     bridge::FsuipcClient& c = *client;
     const offsets::LocalTangentFrame ltf({0.6, 0.05});
     const offsets::GeodeticPosition g = ltf.to_geodetic({200.0 * t, 0.0});
@@ -41,6 +44,10 @@ struct ScriptedPlant {
     c.write(OffsetId::kAmbientDensity, 0.736);
     c.write(OffsetId::kEngine1JetThrust, 20000.0);
     c.write(OffsetId::kEngine2JetThrust, 20000.0);
+  }
+  void publish(std::uint32_t frame, double t) {
+    bridge::FsuipcClient& c = *client;
+    queue_state(t);
     c.write(OffsetId::kSpacsSimTime, t);
     c.write(OffsetId::kSpacsFrameCounter, frame);
     c.write(OffsetId::kSpacsLockstepFrame, frame);  // the doorbell, last
@@ -203,7 +210,8 @@ TEST(ControllerSession, FliesAPlainFsuipcHostOnItsOwnClock) {
   bridge::ConnectOptions sim_options;
   sim_options.role = bridge::ClientRole::kSimulator;
   sim_options.application_name = "fs2004";
-  bridge::FsuipcClient fs(bridge::connect_local(host, sim_options));
+  ScriptedPlant fs2004(std::make_unique<bridge::FsuipcClient>(bridge::connect_local(host, sim_options)));
+  bridge::FsuipcClient& fs = *fs2004.client;
   ASSERT_EQ(fs.handshake(), bridge::Status::kOk);
   bridge::ConnectOptions ctl_options;
   ctl_options.application_name = "spacs-controller";
@@ -215,20 +223,8 @@ TEST(ControllerSession, FliesAPlainFsuipcHostOnItsOwnClock) {
   opt.log = [&](int, const char* m) { messages.emplace_back(m); };
   const ControllerScenario sc = load_scenario(std::string("herbst-case1"));
   ControllerSession session(sc, opt, ctl);
-  const offsets::LocalTangentFrame ltf({0.6, 0.05});
-  auto draw = [&](double t) {  // one FS frame: level flight north at 100 m/s
-    const offsets::GeodeticPosition g = ltf.to_geodetic({100.0 * t, 0.0});
-    fs.write(OffsetId::kLatitude, g.latitude_rad);
-    fs.write(OffsetId::kLongitude, g.longitude_rad);
-    fs.write(OffsetId::kAltitude, 1000.0);
-    fs.write(OffsetId::kPitch, 0.1);
-    fs.write(OffsetId::kVelocityBodyX, 99.5);
-    fs.write(OffsetId::kVelocityBodyZ, 10.0);
-    fs.write(OffsetId::kAirVelocityBodyX, 99.5);
-    fs.write(OffsetId::kAirVelocityBodyZ, 10.0);
-    fs.write(OffsetId::kAmbientDensity, 1.11);
-    fs.write(OffsetId::kEngine1JetThrust, 15000.0);
-    fs.write(OffsetId::kEngine2JetThrust, 15000.0);
+  auto draw = [&](double t) {  // one FS frame: the state only, no spacs frame words
+    fs2004.queue_state(t);
     ASSERT_EQ(fs.process(), bridge::Status::kOk);
   };
   // 1 s of 1 ms ticks, the simulator drawing every 20 ms.
