@@ -102,6 +102,16 @@ void recover_dead_holder(Segment& segment) {
   segment.header.journal_owner = kNoJournal;
 }
 
+// The previous holder died inside a batch (EOWNERDEAD): undo its partial
+// writes so that no client ever observes a torn batch, then mark the lock
+// usable again. The caller holds the lock.
+Status take_over_from_dead_holder(Segment& segment) noexcept {
+  recover_dead_holder(segment);
+  pthread_mutex_consistent(&segment.header.space_lock);
+  atomic(segment.header.lock_recoveries).fetch_add(1, std::memory_order_relaxed);
+  return Status::kOk;
+}
+
 }  // namespace
 
 std::string segment_name(std::string_view instance) { return "spacs-" + std::string(instance); }
@@ -321,12 +331,7 @@ Status lock_space(Segment& segment) noexcept {
   for (unsigned i = 1;; ++i) {
     const int rc = pthread_mutex_trylock(&segment.header.space_lock);
     if (rc == 0) return Status::kOk;
-    if (rc == EOWNERDEAD) {
-      recover_dead_holder(segment);
-      pthread_mutex_consistent(&segment.header.space_lock);
-      atomic(segment.header.lock_recoveries).fetch_add(1, std::memory_order_relaxed);
-      return Status::kOk;
-    }
+    if (rc == EOWNERDEAD) return take_over_from_dead_holder(segment);
     if (rc != EBUSY) return Status::kSendMsg;
     cpu_relax();
     if ((i & 31u) == 0 && monotonic_ns() >= spin_until) break;
@@ -345,14 +350,7 @@ Status lock_space(Segment& segment) noexcept {
   const int rc = pthread_mutex_clocklock(&segment.header.space_lock, CLOCK_MONOTONIC, &deadline);
 #endif
   if (rc == 0) return Status::kOk;
-  if (rc == EOWNERDEAD) {
-    // The previous holder died inside a batch: undo its partial writes so that
-    // no client ever observes a torn batch, then mark the lock usable again.
-    recover_dead_holder(segment);
-    pthread_mutex_consistent(&segment.header.space_lock);
-    atomic(segment.header.lock_recoveries).fetch_add(1, std::memory_order_relaxed);
-    return Status::kOk;
-  }
+  if (rc == EOWNERDEAD) return take_over_from_dead_holder(segment);
   return rc == ETIMEDOUT ? Status::kTimeout : Status::kSendMsg;
 }
 
