@@ -115,6 +115,56 @@ void apply_write(OffsetSpace& space, std::uint32_t offset, const std::byte* src,
   }
 }
 
+// Asks for every cache line the batch will touch before touching any. In a
+// shared space the lines a peer process read or wrote since our last batch are
+// in its cache: one by one, each miss costs a cross-core transfer (~0.1-0.2 us
+// on the 2-core VM of README "Benchmarks"), and the plant's 85-write frame
+// spans 32 lines, 17 of them read by the controller every frame. Issued
+// together, the transfers overlap. (Measured there: the plant's frame batch
+// took 3.2 us in the loop against 1.3 us when repeated at once in cache.)
+// GCC deletes a loop of __builtin_prefetch calls as free of side effects, and
+// without -mprfchw emits a write prefetch as a read one; hence the asm.
+// PREFETCHW is a no-op on x86 cores that predate it.
+inline void prefetch_for_write(const std::byte* p) {
+#if defined(__x86_64__) || defined(__i386__)
+  asm volatile("prefetchw %0" : : "m"(*p));
+#else
+  __builtin_prefetch(p, 1);
+#endif
+}
+inline void prefetch_for_read(const std::byte* p) {
+#if defined(__x86_64__) || defined(__i386__)
+  asm volatile("prefetcht0 %0" : : "m"(*p));
+#else
+  __builtin_prefetch(p, 0);
+#endif
+}
+
+void prefetch_lines(std::span<const std::byte> batch, std::size_t records, const OffsetSpace& space) {
+  std::size_t pos = 0;
+  for (std::size_t i = 0; i < records; ++i) {
+    const std::byte* p = batch.data() + pos;
+    const auto id = load_le<std::uint32_t>(p);
+    const auto offset = load_le<std::uint32_t>(p + 4);
+    const auto size = load_le<std::uint32_t>(p + 8);
+    const bool write = id == kWriteRecordId;
+    if (size != 0) {
+      // First and last line: FSUIPC values are at most 8 bytes, so nearly
+      // every record is one or two lines; longer ones stream after the first.
+      const std::byte* first = space.at(offset);
+      const std::byte* last = space.at(offset + size - 1);
+      if (write) {
+        prefetch_for_write(first);
+        prefetch_for_write(last);
+      } else {
+        prefetch_for_read(first);
+        prefetch_for_read(last);
+      }
+    }
+    pos += (write ? kWriteHeaderBytes : id == kReadRecordId ? kReadHeaderBytes : kRead64HeaderBytes) + size;
+  }
+}
+
 }  // namespace
 
 bool write_ignored(ClientRole role, std::uint32_t address) {
@@ -142,6 +192,7 @@ HostOutcome apply_batch(std::span<std::byte> batch, OffsetSpace& space, ClientRo
   HostOutcome out;
   out.check = check_batch(batch);
   if (!out.check.ok() || out.check.error == BatchError::kEmpty) return out;
+  prefetch_lines(batch, out.check.record_index, space);
   if (journal != nullptr) {
     journal->used = 0;
     journal->active = 1;
