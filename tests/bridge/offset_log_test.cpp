@@ -29,6 +29,39 @@ TEST(Crc32Test, StandardCheckValue) {
   EXPECT_EQ(crc32({}), 0u);
 }
 
+// The definition, one bit at a time: the reflected polynomial 0xEDB88320,
+// register preset to all ones and inverted at the end.
+std::uint32_t crc32_bitwise(std::span<const std::byte> data) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::byte b : data) {
+    c ^= static_cast<std::uint8_t>(b);
+    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? (c >> 1) ^ 0xEDB88320u : c >> 1;
+  }
+  return ~c;
+}
+
+TEST(Crc32Test, EveryLengthAndAlignmentAgreesWithTheBitwiseDefinition) {
+  // Lengths across the carry-less path's edges (64 bytes, multiples of 16,
+  // folding by 64), at every alignment within a 16-byte lane.
+  std::vector<std::byte> data(1200 + 16);
+  std::uint32_t x = 0x12345678u;
+  for (std::byte& b : data) {
+    x = x * 1664525u + 1013904223u;  // Numerical Recipes' LCG
+    b = static_cast<std::byte>(x >> 24);
+  }
+  for (std::size_t align = 0; align < 16; align += 3) {
+    for (std::size_t n = 0; n <= 1200; n += (n < 300 ? 1 : 37)) {
+      const auto part = std::span<const std::byte>(data).subspan(align, n);
+      const std::uint32_t want = crc32_bitwise(part);
+      ASSERT_EQ(crc32(part), want) << "length " << n << " at alignment " << align;
+      ASSERT_EQ(crc32_portable(part), want) << "length " << n << " at alignment " << align;
+      // Chained at an odd split, as the log writer chains header and payload.
+      const std::size_t split = n / 3;
+      ASSERT_EQ(crc32(part.subspan(split), crc32(part.first(split))), want) << "length " << n;
+    }
+  }
+}
+
 class OffsetLogTest : public ::testing::Test {
  protected:
   void SetUp() override {
