@@ -71,9 +71,10 @@ Writer::Writer(const std::string& path, const Header& header) : path_(path) {
     throw std::runtime_error("cannot create offset log " + path + ": " + std::strerror(errno));
   }
   // Large writes: a recording runs at tens of MB/s, and each write(2) is a
-  // kernel entry taken from the cores the loop runs on.
-  file_buffer_.resize(std::size_t{1} << 20);
-  std::setvbuf(file_, file_buffer_.data(), _IOFBF, file_buffer_.size());
+  // kernel entry taken from the cores the loop runs on. Records are assembled
+  // in out_ and written 1 MiB at a time, unbuffered by stdio.
+  std::setvbuf(file_, nullptr, _IONBF, 0);
+  out_.resize(std::size_t{1} << 20);
   std::vector<std::byte> bytes(kFixedHeaderBytes + header.metadata_json.size() + 4);
   std::memcpy(bytes.data(), kMagic, 8);
   store_le<std::uint32_t>(bytes.data() + 8, kFormatVersion);
@@ -92,35 +93,23 @@ Writer::Writer(const std::string& path, const Header& header) : path_(path) {
 }
 
 Writer::~Writer() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (file_ != nullptr) {
+    flush_out();
+    std::fclose(file_);
+  }
 }
 
 namespace {
-// One record's id, offset and size in one word, for cheap shape comparison.
-std::uint64_t pack_shape(std::uint32_t id, std::uint32_t offset, std::uint32_t size) {
-  return (std::uint64_t{id} << 56) | (std::uint64_t{offset} << 32) | size;
-}
-
-// When `batch` has exactly the records of `shape`, appends its data bytes to
-// `delta` and returns true; one pass, no allocation beyond `delta`'s growth.
-bool gather_if_same_shape(std::span<const std::byte> batch, const std::vector<std::uint64_t>& shape,
-                          std::vector<std::byte>& delta) {
-  std::size_t pos = 0;
-  for (std::uint64_t want : shape) {
-    if (pos + 12 > batch.size()) return false;
-    const auto id = load_le<std::uint32_t>(batch.data() + pos);
-    const auto offset = load_le<std::uint32_t>(batch.data() + pos + 4);
-    const auto size = load_le<std::uint32_t>(batch.data() + pos + 8);
-    if (pack_shape(id, offset, size) != want) return false;
-    const std::size_t header = id == kWriteRecordId ? kWriteHeaderBytes
-                               : id == kReadRecordId ? kReadHeaderBytes
-                                                     : kRead64HeaderBytes;
-    if (pos + header + size > batch.size()) return false;
-    const std::byte* data = batch.data() + pos + header;
-    delta.insert(delta.end(), data, data + size);
-    pos += header + size;
+// The data of one FSUIPC value is 1 to 8 bytes: fixed-size copies, inlined,
+// instead of a library call per value.
+inline void copy_value(std::byte* dst, const std::byte* src, std::size_t n) {
+  switch (n) {
+    case 1: std::memcpy(dst, src, 1); return;
+    case 2: std::memcpy(dst, src, 2); return;
+    case 4: std::memcpy(dst, src, 4); return;
+    case 8: std::memcpy(dst, src, 8); return;
+    default: std::memcpy(dst, src, n); return;
   }
-  return true;
 }
 }  // namespace
 
@@ -129,42 +118,87 @@ void Writer::append(RecordInfo info, std::span<const std::byte> payload) {
     write_record(info, payload);
     return;
   }
-  ShapeCache& cache = shapes_[{info.client_slot, info.client_pid}];
+  const ClientKey key{info.client_slot, info.client_pid};
+  if (last_cache_ == nullptr || key != last_key_) {
+    last_cache_ = &shapes_[key];
+    last_key_ = key;
+  }
+  ShapeCache& cache = *last_cache_;
+  const std::byte* batch = payload.data();
   for (std::size_t i = 0; i < cache.used; ++i) {
     const Shape& known = cache.entries[i];
-    if (known.bytes != payload.size() || known.records.empty()) continue;
-    delta_.assign(1, static_cast<std::byte>(i));
-    if (!gather_if_same_shape(payload, known.records, delta_)) continue;
+    if (known.bytes != payload.size() || known.pieces.empty()) continue;
+    bool same = true;
+    for (const Piece& piece : known.pieces) {
+      if (load_le<std::uint64_t>(batch + piece.pos) != piece.id_offset ||
+          load_le<std::uint32_t>(batch + piece.pos + 8) != piece.size) {
+        same = false;
+        break;
+      }
+    }
+    if (!same) continue;
     // Data only: no pDest fields travel in a delta record.
+    std::byte* out = begin_record(1 + known.data_bytes);
+    *out++ = static_cast<std::byte>(i);
+    for (const Piece& piece : known.pieces) {
+      copy_value(out, batch + piece.data_pos, piece.size);
+      out += piece.size;
+    }
     info.type = RecordType::kBatchDelta;
-    write_record(info, delta_);
+    finish_record(info, 1 + known.data_bytes);
     return;
   }
   // A new shape: a full batch, with the client's pointers cleared so that
   // equal runs give equal logs.
-  full_.assign(payload.begin(), payload.end());
-  clear_client_pointers(full_);
+  std::byte* full = begin_record(payload.size());
+  std::memcpy(full, batch, payload.size());
+  const std::span<std::byte> stored(full, payload.size());
+  clear_client_pointers(stored);
   Shape shape;
   shape.bytes = payload.size();
-  for (const RecordRef& r : list_records(full_)) shape.records.push_back(pack_shape(r.id, r.offset, r.size));
+  std::size_t pos = 0;
+  for (const RecordRef& r : list_records(stored)) {
+    shape.pieces.push_back({static_cast<std::uint32_t>(pos), static_cast<std::uint32_t>(r.data_pos), r.size,
+                            load_le<std::uint64_t>(full + pos)});
+    shape.data_bytes += r.size;
+    pos = r.data_pos + r.size;
+  }
   cache.entries[cache.next] = std::move(shape);
   cache.next = (cache.next + 1) % kShapeCache;
   cache.used = std::min(cache.used + 1, kShapeCache);
-  write_record(info, full_);
+  finish_record(info, payload.size());
 }
 
 void Writer::write_record(const RecordInfo& record, std::span<const std::byte> payload) {
-  RecordInfo info = record;
-  std::array<std::byte, kRecordHeaderBytes> head{};
+  std::byte* out = begin_record(payload.size());
+  if (!payload.empty()) std::memcpy(out, payload.data(), payload.size());
+  finish_record(record, payload.size());
+}
+
+std::byte* Writer::begin_record(std::size_t payload_bytes) {
+  const std::size_t need = kRecordHeaderBytes + payload_bytes;
+  if (out_used_ + need > out_.size()) {
+    flush_out();
+    if (need > out_.size()) out_.resize(need);
+  }
+  return out_.data() + out_used_ + kRecordHeaderBytes;
+}
+
+void Writer::finish_record(RecordInfo info, std::size_t payload_bytes) {
+  std::byte* head = out_.data() + out_used_;
   info.sequence = records_;
-  encode_record_header(info, static_cast<std::uint32_t>(payload.size()), head.data());
-  std::uint32_t crc = crc32(std::span(head).subspan(12));
-  crc = crc32(payload, crc);
-  store_le<std::uint32_t>(head.data() + 8, crc);
-  std::fwrite(head.data(), 1, head.size(), file_);
-  if (!payload.empty()) std::fwrite(payload.data(), 1, payload.size(), file_);
+  encode_record_header(info, static_cast<std::uint32_t>(payload_bytes), head);
+  std::memset(head + 45, 0, 3);  // reserved
+  // One pass over header (from byte 12) and payload, which lie together here.
+  store_le<std::uint32_t>(head + 8, crc32(std::span<const std::byte>(head + 12, kRecordHeaderBytes - 12 + payload_bytes)));
+  out_used_ += kRecordHeaderBytes + payload_bytes;
   ++records_;
-  bytes_ += head.size() + payload.size();
+  bytes_ += kRecordHeaderBytes + payload_bytes;
+}
+
+void Writer::flush_out() {
+  if (out_used_ != 0 && file_ != nullptr) std::fwrite(out_.data(), 1, out_used_, file_);
+  out_used_ = 0;
 }
 
 void Writer::close(std::uint64_t gaps) {
@@ -175,6 +209,7 @@ void Writer::close(std::uint64_t gaps) {
   RecordInfo end;
   end.type = RecordType::kEnd;
   append(end, totals);
+  flush_out();
   std::fclose(file_);
   file_ = nullptr;
 }

@@ -104,24 +104,41 @@ class Writer {
 
  private:
   using ClientKey = std::pair<std::uint16_t, std::uint32_t>;
+  // A batch's shape, as a plan for matching and gathering its data: the same
+  // total size puts every record at the same place, so a batch has this shape
+  // when each record's (id, offset, size) at its position matches.
+  struct Piece {
+    std::uint32_t pos;        // where the record starts in the batch
+    std::uint32_t data_pos;   // where its data starts
+    std::uint32_t size;       // data bytes
+    std::uint64_t id_offset;  // its first 8 bytes: id, offset (little-endian)
+  };
   struct Shape {
-    std::vector<std::uint64_t> records;  // id, offset, size packed per record
-    std::size_t bytes = 0;
+    std::vector<Piece> pieces;
+    std::size_t bytes = 0;       // the whole batch
+    std::size_t data_bytes = 0;  // the sum of the pieces' sizes
   };
   struct ShapeCache {
     std::array<Shape, kShapeCache> entries;
     std::size_t used = 0, next = 0;  // round-robin replacement, mirrored by the reader
   };
   void write_record(const RecordInfo& info, std::span<const std::byte> payload);
+  // A record is assembled in place in out_: begin_record() returns where its
+  // payload goes, finish_record() writes the header and the one checksum over
+  // both. out_ goes to the file in large writes (no stdio copy in between).
+  std::byte* begin_record(std::size_t payload_bytes);
+  void finish_record(RecordInfo info, std::size_t payload_bytes);
+  void flush_out();
 
   std::FILE* file_ = nullptr;
   std::string path_;
   std::uint64_t records_ = 0;
   std::uint64_t bytes_ = 0;
   std::map<ClientKey, ShapeCache> shapes_;
-  std::vector<std::byte> delta_;
-  std::vector<std::byte> full_;
-  std::vector<char> file_buffer_;
+  ClientKey last_key_{};
+  ShapeCache* last_cache_ = nullptr;  // shapes_[last_key_] (map nodes do not move)
+  std::vector<std::byte> out_;
+  std::size_t out_used_ = 0;
 };
 
 enum class ReadState : std::uint8_t {
