@@ -24,13 +24,31 @@ struct IgnoredWriteMask {
   constexpr bool ignored(std::uint32_t a) const {
     return ((bits[a / 64] >> (a % 64)) & 1u) != 0;
   }
+  // A word of the mask at a time (a value spans at most two).
   constexpr bool any_ignored(std::uint32_t begin, std::uint32_t size) const {
-    for (std::uint32_t a = begin; a < begin + size; ++a) {
-      if (ignored(a)) return true;
+    const std::uint32_t end = begin + size;
+    for (std::uint32_t a = begin; a < end;) {
+      const std::uint32_t bit = a % 64;
+      const std::uint32_t n = std::min(end - a, 64 - bit);
+      const std::uint64_t span = n == 64 ? ~std::uint64_t{0} : ((std::uint64_t{1} << n) - 1) << bit;
+      if ((bits[a / 64] & span) != 0) return true;
+      a += n;
     }
     return false;
   }
 };
+
+// An FSUIPC value is 1 to 8 bytes: fixed-size copies compile to one move,
+// where a variable-size memcpy is a library call per value.
+inline void copy_value(std::byte* dst, const std::byte* src, std::uint32_t n) {
+  switch (n) {
+    case 1: std::memcpy(dst, src, 1); return;
+    case 2: std::memcpy(dst, src, 2); return;
+    case 4: std::memcpy(dst, src, 4); return;
+    case 8: std::memcpy(dst, src, 8); return;
+    default: std::memcpy(dst, src, n); return;
+  }
+}
 
 constexpr IgnoredWriteMask make_mask(ClientRole role) {
   IgnoredWriteMask mask{};
@@ -60,9 +78,8 @@ void journal_append(WriteJournal& journal, const OffsetSpace& space, std::uint32
   // Entry layout: old bytes, then a trailer {u16 offset, u16 size}, so that the
   // journal can be walked backwards from its end.
   std::byte* p = journal.data.data() + journal.used;
-  std::memcpy(p, space.at(offset), size);
-  store_le<std::uint16_t>(p + size, static_cast<std::uint16_t>(offset));
-  store_le<std::uint16_t>(p + size + 2, static_cast<std::uint16_t>(size));
+  copy_value(p, space.at(offset), size);
+  store_le<std::uint32_t>(p + size, offset | (size << 16));  // u16 offset, then u16 size
   journal.used += size + 4;
 }
 
@@ -79,7 +96,7 @@ void apply_write(OffsetSpace& space, std::uint32_t offset, const std::byte* src,
   const std::uint32_t end = offset + size;
   const bool touches_doorbell = offset < kDoorbellEnd && end > kDoorbellBegin;
   if (!touches_doorbell && !mask.any_ignored(offset, size)) {
-    std::memcpy(space.at(offset), src, size);
+    copy_value(space.at(offset), src, size);
   } else {
     for (std::uint32_t a = offset; a < end; ++a) {
       const bool doorbell_byte = a >= kDoorbellBegin && a < kDoorbellEnd;
@@ -142,6 +159,7 @@ inline void prefetch_for_read(const std::byte* p) {
 
 void prefetch_lines(std::span<const std::byte> batch, std::size_t records, const OffsetSpace& space) {
   std::size_t pos = 0;
+  std::uint32_t previous_line = ~0u;  // batches list neighbours together: one prefetch per line
   for (std::size_t i = 0; i < records; ++i) {
     const std::byte* p = batch.data() + pos;
     const auto id = load_le<std::uint32_t>(p);
@@ -151,15 +169,23 @@ void prefetch_lines(std::span<const std::byte> batch, std::size_t records, const
     if (size != 0) {
       // First and last line: FSUIPC values are at most 8 bytes, so nearly
       // every record is one or two lines; longer ones stream after the first.
-      const std::byte* first = space.at(offset);
-      const std::byte* last = space.at(offset + size - 1);
-      if (write) {
-        prefetch_for_write(first);
-        prefetch_for_write(last);
-      } else {
-        prefetch_for_read(first);
-        prefetch_for_read(last);
+      const std::uint32_t first = offset / 64;
+      const std::uint32_t last = (offset + size - 1) / 64;
+      if (first != previous_line) {
+        if (write) {
+          prefetch_for_write(space.at(offset));
+        } else {
+          prefetch_for_read(space.at(offset));
+        }
       }
+      if (last != first) {
+        if (write) {
+          prefetch_for_write(space.at(offset + size - 1));
+        } else {
+          prefetch_for_read(space.at(offset + size - 1));
+        }
+      }
+      previous_line = last;
     }
     pos += (write ? kWriteHeaderBytes : id == kReadRecordId ? kReadHeaderBytes : kRead64HeaderBytes) + size;
   }

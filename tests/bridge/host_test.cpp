@@ -135,6 +135,28 @@ TEST_F(HostTest, WriteSpanningReadOnlyAndWritableBytesKeepsOnlyTheWritable) {
   EXPECT_FALSE(write_ignored(ClientRole::kSimulator, 0x0BB4));
 }
 
+TEST_F(HostTest, EveryByteOfAnUnalignedWriteFollowsTheWritePolicy) {
+  // 12-byte client writes every 5 bytes across the catalogued space, so they
+  // straddle the policy's 64-byte mask words in every way: each byte changes
+  // exactly when write_ignored (the per-byte policy) allows it. The extension
+  // block is left out: its doorbells and write counter have their own tests.
+  std::array<std::uint8_t, 12> pattern{};
+  for (std::uint32_t start = 0x0200; start + pattern.size() < 0x6800; start += 5) {
+    if (start + pattern.size() > 0x66C0 && start < 0x6700) continue;
+    for (std::size_t i = 0; i < pattern.size(); ++i) pattern[i] = static_cast<std::uint8_t>(start + 7 * i + 1);
+    std::array<std::uint8_t, 12> before{};
+    std::memcpy(before.data(), space_->at(start), before.size());
+    writer_.reset();
+    writer_.add_write(start, static_cast<std::uint32_t>(pattern.size()), pattern.data());
+    ASSERT_TRUE(apply(ClientRole::kClient).accepted());
+    for (std::uint32_t i = 0; i < pattern.size(); ++i) {
+      const std::uint32_t a = start + i;
+      const std::uint8_t want = write_ignored(ClientRole::kClient, a) ? before[i] : pattern[i];
+      ASSERT_EQ(peek<std::uint8_t>(a), want) << "byte 0x" << std::hex << a << " of a write at 0x" << start;
+    }
+  }
+}
+
 TEST_F(HostTest, ClientWritesToAxisDisconnectAreCounted) {
   const std::uint8_t bits = 0x0F;
   writer_.add_write(0x310A, 1, &bits);
