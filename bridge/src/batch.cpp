@@ -129,6 +129,7 @@ Status BatchWriter::add_read(std::uint32_t offset, std::uint32_t size, void* des
   store_le<std::uint32_t>(p + 8, size);
   if (format == ReadFormat::k64) {
     store_le<std::uint64_t>(p + 12, reinterpret_cast<std::uintptr_t>(dest));
+    if (dest != nullptr) ++replies_to_deliver_;
   } else {
     // A 32-bit pDest cannot hold a 64-bit pointer: the caller's tag goes there,
     // as Paul Henty's .NET client does with its 'Paul' tag.
@@ -158,7 +159,16 @@ Status BatchWriter::add_write(std::uint32_t offset, std::uint32_t size, const vo
   store_le<std::uint32_t>(p, kWriteRecordId);
   store_le<std::uint32_t>(p + 4, offset);
   store_le<std::uint32_t>(p + 8, size);
-  if (size != 0) std::memcpy(p + kWriteHeaderBytes, src, size);
+  std::byte* data = p + kWriteHeaderBytes;
+  // FSUIPC values are 1 to 8 bytes: fixed-size copies inline to one move each.
+  switch (size) {
+    case 0: break;
+    case 1: std::memcpy(data, src, 1); break;
+    case 2: std::memcpy(data, src, 2); break;
+    case 4: std::memcpy(data, src, 4); break;
+    case 8: std::memcpy(data, src, 8); break;
+    default: std::memcpy(data, src, size); break;
+  }
   used_ += kWriteHeaderBytes + size;
   return Status::kOk;
 }
@@ -169,6 +179,7 @@ std::span<std::byte> BatchWriter::finish() {
 }
 
 void BatchWriter::deliver_replies() const {
+  if (replies_to_deliver_ == 0) return;  // typed reads and writes only (the plant's frame)
   std::size_t pos = 0;
   while (pos < used_) {
     const std::byte* p = storage_.data() + pos;

@@ -21,7 +21,7 @@ void store_saturated(double value, std::byte* raw) {
     // into a negative one.
     constexpr double lo = static_cast<double>(std::numeric_limits<T>::min());
     constexpr double hi = static_cast<double>(std::numeric_limits<T>::max());
-    double r = std::nearbyint(value);
+    double r = round_to_integer(value);
     T out;
     if (std::isnan(r)) {
       out = 0;
@@ -48,6 +48,20 @@ RawType effective_type(const OffsetEntry& e) {
 }
 
 }  // namespace
+
+#if defined(__FAST_MATH__)
+#error "round_to_integer relies on IEEE addition: do not build spacs_offsets with -ffast-math"
+#endif
+
+double round_to_integer(double x) {
+  // Adding and subtracting 1.5 * 2^52 leaves a number whose last place is 1,
+  // so the addition rounds to an integer in the current (round-to-nearest-
+  // even) mode, exactly as nearbyint does. Valid for |x| < 2^51; beyond, the
+  // library (64-bit raw values such as latitude). NaN goes there too.
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
+  if (!(std::abs(x) < 2251799813685248.0)) return std::nearbyint(x);  // 2^51
+  return (x + kMagic) - kMagic;
+}
 
 double load_raw(const OffsetEntry& e, const std::byte* raw) {
   switch (effective_type(e)) {
@@ -93,7 +107,8 @@ void encode(const OffsetEntry& e, double si, std::byte* raw) {
     // angle past +180 deg wraps to -180 instead of saturating.
     const double turn = std::abs(2.0 * units::kPi / e.si_per_raw);
     const bool is_signed = raw_type_is_signed(e.type);
-    raw_value = std::fmod(raw_value, turn);
+    // fmod is the identity within one turn, where nearly every angle is.
+    if (!(std::abs(raw_value) < turn)) raw_value = std::fmod(raw_value, turn);
     if (is_signed) {
       if (raw_value >= turn / 2) raw_value -= turn;
       if (raw_value < -turn / 2) raw_value += turn;
@@ -102,7 +117,7 @@ void encode(const OffsetEntry& e, double si, std::byte* raw) {
     }
     // Rounding can land exactly on the excluded end of the range.
     const double top = is_signed ? turn / 2 : turn;
-    if (std::nearbyint(raw_value) >= top) raw_value -= turn;
+    if (round_to_integer(raw_value) >= top) raw_value -= turn;
   }
   store_raw(e, raw_value, raw);
 }

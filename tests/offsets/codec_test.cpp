@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace spacs::offsets {
 namespace {
@@ -183,6 +184,43 @@ TEST(CodecTest, EngineOffsets) {
   EXPECT_DOUBLE_EQ(decoded(OffsetId::kEngine1N1, std::uint16_t{8192}), 0.5);
   // 0x2060 fuel flow lb/hour -> kg/s: 3600 lb/h = 0.45359237 kg/s.
   EXPECT_NEAR(decoded(OffsetId::kEngine1FuelFlow, 3600.0), 0.45359237, 1e-12);
+}
+
+}  // namespace
+}  // namespace spacs::offsets
+
+namespace spacs::offsets {
+namespace {
+
+// The fast rounding against the library's, bit for bit: exact halves (where
+// round-half-even decides), their neighbours one ulp away, negatives, both
+// zeros, magnitudes up to and past 2^51 where it hands over, and non-finite.
+TEST(CodecTest, RoundToIntegerIsNearbyintBitForBit) {
+  const auto same = [](double x) {
+    const double want = std::nearbyint(x);
+    const double got = round_to_integer(x);
+    if (std::isnan(want)) return std::isnan(got);
+    return std::memcmp(&want, &got, sizeof want) == 0 || (want == 0.0 && got == 0.0);
+  };
+  for (double k = -2000.0; k <= 2000.0; k += 1.0) {
+    for (double x : {k, k + 0.5, k - 0.5, std::nextafter(k + 0.5, 0.0), std::nextafter(k + 0.5, 1e9), k + 0.25}) {
+      ASSERT_TRUE(same(x)) << std::hexfloat << x;
+    }
+  }
+  std::uint64_t state = 88172645463325252ull;  // xorshift64 (Marsaglia 2003)
+  for (int i = 0; i < 200000; ++i) {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    const double mantissa = static_cast<double>(state >> 11) / 9007199254740992.0;  // [0, 1)
+    const int exponent = static_cast<int>(state % 64) - 4;                           // up to 2^59
+    const double x = std::ldexp(mantissa, exponent) * ((state & 1u) != 0 ? -1.0 : 1.0);
+    ASSERT_TRUE(same(x)) << std::hexfloat << x;
+  }
+  for (double x : {0.0, -0.0, 2251799813685247.5, 2251799813685248.0, 4503599627370495.5, 4503599627370497.0,
+                   -2251799813685247.5, 1e300, -1e300, HUGE_VAL, -HUGE_VAL, std::nan("")}) {
+    ASSERT_TRUE(same(x)) << std::hexfloat << x;
+  }
 }
 
 }  // namespace

@@ -118,13 +118,17 @@ class BatchWriter {
   void deliver_replies() const;
   const std::byte* data() const { return storage_.data(); }
   std::byte* data() { return storage_.data(); }
-  void reset() { used_ = 0; }
+  void reset() {
+    used_ = 0;
+    replies_to_deliver_ = 0;
+  }
 
  private:
   Status reserve(std::size_t header_bytes, std::uint32_t payload_bytes);
 
   std::span<std::byte> storage_;
   std::size_t used_ = 0;
+  std::size_t replies_to_deliver_ = 0;  // READ id 4 records with a pDest (none: nothing to walk)
 };
 
 }  // namespace spacs::bridge

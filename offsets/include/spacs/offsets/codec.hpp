@@ -29,4 +29,9 @@ double decode(const OffsetEntry& e, const std::byte* raw);
 // Encodes the SI value `si` into e.size raw bytes.
 void encode(const OffsetEntry& e, double si, std::byte* raw);
 
+// std::nearbyint (round half to even), bit for bit, without its library call:
+// x86-64's baseline has no rounding instruction, and the plant encodes some
+// hundred values a frame.
+double round_to_integer(double x);
+
 }  // namespace spacs::offsets
