@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstring>
 
+#include "spacs/bridge/prefetch.hpp"
 #include "spacs/offsets/catalog.hpp"
 #include "spacs/offsets/well_known.hpp"
 #include "spacs/offsets/raw_type.hpp"
@@ -139,24 +140,6 @@ void apply_write(OffsetSpace& space, std::uint32_t offset, const std::byte* src,
 // spans 32 lines, 17 of them read by the controller every frame. Issued
 // together, the transfers overlap. (Measured there: the plant's frame batch
 // took 3.2 us in the loop against 1.3 us when repeated at once in cache.)
-// GCC deletes a loop of __builtin_prefetch calls as free of side effects, and
-// without -mprfchw emits a write prefetch as a read one; hence the asm.
-// PREFETCHW is a no-op on x86 cores that predate it.
-inline void prefetch_for_write(const std::byte* p) {
-#if defined(__x86_64__) || defined(__i386__)
-  asm volatile("prefetchw %0" : : "m"(*p));
-#else
-  __builtin_prefetch(p, 1);
-#endif
-}
-inline void prefetch_for_read(const std::byte* p) {
-#if defined(__x86_64__) || defined(__i386__)
-  asm volatile("prefetcht0 %0" : : "m"(*p));
-#else
-  __builtin_prefetch(p, 0);
-#endif
-}
-
 void prefetch_lines(std::span<const std::byte> batch, std::size_t records, const OffsetSpace& space) {
   std::size_t pos = 0;
   std::uint32_t previous_line = ~0u;  // batches list neighbours together: one prefetch per line

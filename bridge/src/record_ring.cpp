@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "spacs/bridge/handoff.hpp"
+#include "spacs/bridge/prefetch.hpp"
 
 namespace spacs::bridge {
 namespace {
@@ -109,6 +110,16 @@ bool ring_append(RecordRing& ring, const BatchOrigin& origin, std::uint32_t fram
     wake_recorder(ring, process_shared);
   }
   return true;
+}
+
+void ring_prefetch(const RecordRing& ring, std::size_t payload_bytes) noexcept {
+  const std::uint64_t from = ring.write_pos;  // stable: the caller holds the lock
+  // A hint, so bounded: an unusually large batch streams in after its first lines.
+  constexpr std::size_t kMaxPrefetchBytes = 8192;
+  const std::uint64_t end = from + sizeof(RingEntryHeader) + std::min(payload_bytes, kMaxPrefetchBytes);
+  for (std::uint64_t at = from & ~std::uint64_t{63}; at < end; at += 64) {
+    prefetch_for_write(ring.data.data() + static_cast<std::size_t>(at % kRecordRingBytes));
+  }
 }
 
 std::size_t ring_drain(RecordRing& ring, const RingSink& sink, bool process_shared,

@@ -370,10 +370,12 @@ Status apply_locked(Segment& segment, std::span<std::byte> batch, const BatchOri
   WriteJournal* undo = journal <= kDaemonJournal ? &segment.journals[journal] : nullptr;
   // Who may die holding the lock: the next locker rolls back this journal.
   segment.header.journal_owner = undo != nullptr ? journal : kNoJournal;
+  const bool recording = atomic(segment.ring.enabled).load(std::memory_order_acquire) != 0;
+  if (recording) ring_prefetch(segment.ring, batch.size());
   const HostOutcome outcome = apply_batch(batch, segment.space, origin.role, undo);
   segment.header.journal_owner = kNoJournal;
   const Status status = outcome.accepted() ? Status::kOk : Status::kData;
-  if (atomic(segment.ring.enabled).load(std::memory_order_acquire) != 0) {
+  if (recording) {
     // Under the lock, so the log has the batches in the order they were applied.
     const std::size_t bytes =
         outcome.accepted() ? std::min(outcome.check.total_bytes(), batch.size()) : batch.size();

@@ -80,6 +80,12 @@ bool ring_append(RecordRing& ring, const BatchOrigin& origin, std::uint32_t fram
                  std::int64_t time_ns, Status status, std::span<const std::byte> batch,
                  bool process_shared) noexcept;
 
+// Asks for the lines the next append of `payload_bytes` will write (call with
+// the space lock held, as early as possible: they were last in the recorder's
+// or the other producer's cache, and arrive while the batch is applied).
+// Measured in the 3-process lockstep loop: ~94x -> ~103x real time.
+void ring_prefetch(const RecordRing& ring, std::size_t payload_bytes) noexcept;
+
 // The recorder's side: hands every entry in the ring to `sink` and frees the
 // space; returns how many entries it drained.
 using RingSink = std::function<void(const RingEntryHeader&, std::span<const std::byte> payload)>;
