@@ -210,12 +210,19 @@ ControllerSession::Result ControllerSession::fail_plant_silent() noexcept {
   return Result::kFailed;
 }
 
+void ControllerSession::queue_frame_reads() noexcept {
+  if (frame_reads_queued_) return;
+  queue_state_reads(client_, raw_);
+  // The first batch also asks what kind of host this is (0x66C0).
+  if (!host_checked_) client_.read(OffsetId::kSpacsExtVersion, host_ext_version_);
+  frame_reads_queued_ = true;
+}
+
 ControllerSession::Io ControllerSession::read_frame(int tries) noexcept {
   const double frame_before = raw_.frame;
   for (int i = 0; i < tries; ++i) {
-    queue_state_reads(client_, raw_);
-    // The first batch also asks what kind of host this is (0x66C0).
-    if (!host_checked_) client_.read(OffsetId::kSpacsExtVersion, host_ext_version_);
+    queue_frame_reads();
+    frame_reads_queued_ = false;
     const Status s = client_.process();
     if (s == Status::kOk) {
       if (!host_checked_) {
@@ -273,6 +280,12 @@ void ControllerSession::synthesize_host_clock_frame() noexcept {
 }
 
 void ControllerSession::queue_commands(std::uint32_t ack_frame, bool refresh_disconnect) noexcept {
+  // Commands go in a batch of their own (the recorded batches are the same
+  // whatever the waits did): reads queued for a frame that did not come go.
+  if (frame_reads_queued_) {
+    client_.discard();
+    frame_reads_queued_ = false;
+  }
   const Command& c = holding_ ? held_ : out_.command;
   const SurfaceArray& lim = design_->surface_limits_rad();
   const SymmetricControls sym = symmetric_of(c.surfaces_rad);
@@ -446,6 +459,7 @@ ControllerSession::Result ControllerSession::poll() noexcept {
 ControllerSession::Result ControllerSession::wait_for_frame(std::chrono::nanoseconds timeout) noexcept {
   if (done_) return failed_ ? Result::kFailed : Result::kDone;
   if (last_frame_wall_ns_ == 0) last_frame_wall_ns_ = bridge::monotonic_ns();
+  queue_frame_reads();
   std::uint32_t now = 0;
   const Status s = client_.wait_doorbell(kFrameDoorbell, last_frame_, timeout, now);
   if (s == Status::kTimeout) {

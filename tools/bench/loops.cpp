@@ -92,7 +92,7 @@ struct LocalFigures {
   double controller_step_ns = 0;
 };
 
-LocalFigures lockstep_local(const BenchConfig& c, const StrategyCase& k) {
+LocalFigures lockstep_local(const BenchConfig& c, const StrategyCase& k, bool time_the_law) {
   tools::InProcessOptions options;
   options.strategy = k.strategy;
   options.recording = c.work_dir + "/" + k.strategy + "-local.sol";
@@ -120,7 +120,7 @@ LocalFigures lockstep_local(const BenchConfig& c, const StrategyCase& k) {
   f.allocations_per_step = counted_steps == 0 ? 0.0 : static_cast<double>(allocations_in_steps) / static_cast<double>(counted_steps);
 
   // The control law alone, on states the flight passed through.
-  if (!states.empty()) {
+  if (time_the_law && !states.empty()) {
     const control::ControllerScenario& scenario = run.scenario();
     std::unique_ptr<control::Strategy> law = control::make_strategy(k.strategy, run.controller().design_model(), scenario);
     control::ReferenceGenerator reference(scenario.reference);
@@ -178,9 +178,22 @@ void bench_loops(const BenchConfig& c, nlohmann::json& out) {
       continue;
     }
     std::fprintf(stderr, "bench: lockstep loops with %s on %s\n", k.strategy, k.scenario);
-    const double three = lockstep_3proc_rtf(c, k);
-    const LocalFigures local = lockstep_local(c, k);
-    by_strategy[k.strategy] = {{"lockstep_3proc_realtime_factor", three}, {"lockstep_local_realtime_factor", local.rtf},
+    // One flight is a fraction of a second, and this VM's speed drifts over
+    // minutes: the two loops take turns, and each figure is the median of its
+    // flights, so that the ratio between them compares like with like.
+    const int flights = c.quick ? 1 : 3;
+    std::vector<double> three, local_rtf;
+    LocalFigures local;
+    for (int f = 0; f < flights; ++f) {
+      three.push_back(lockstep_3proc_rtf(c, k));
+      const LocalFigures one = lockstep_local(c, k, f == 0);
+      if (f == 0) local = one;
+      local.allocations_per_step = std::max(local.allocations_per_step, one.allocations_per_step);
+      local_rtf.push_back(one.rtf);
+    }
+    local.rtf = median(local_rtf);
+    by_strategy[k.strategy] = {{"lockstep_3proc_realtime_factor", median(three)},
+                               {"lockstep_local_realtime_factor", local.rtf},
                                {"allocations_per_step", local.allocations_per_step}};
     controller_ns[k.strategy] = local.controller_step_ns;
     allocations_worst = std::max(allocations_worst, local.allocations_per_step);

@@ -68,6 +68,11 @@ class FsuipcClient {
   // Sends the queued batch and delivers the replies. Resets the queue whatever
   // the outcome, as FSUIPC_Process does.
   Status process();
+  // Drops the queued requests without sending them.
+  void discard() {
+    writer_.reset();
+    typed_read_count_ = 0;
+  }
 
   // Lockstep hand-off (see Connection::wait_doorbell).
   Status wait_doorbell(std::uint16_t address, std::uint32_t last_seen,

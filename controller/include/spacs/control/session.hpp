@@ -114,6 +114,11 @@ class ControllerSession {
   enum class Io { kOk, kTransient, kFatal };
   Result handle_frame(bool have_new_frame) noexcept;
   Io read_frame(int tries) noexcept;
+  // Queues the frame's reads (once): the lockstep wait queues them before it
+  // waits, so that the batch is built while the plant computes, not after
+  // its doorbell (~0.3 us of every frame's critical path).
+  void queue_frame_reads() noexcept;
+  bool frame_reads_queued_ = false;
   Io classify(bridge::Status s) noexcept;  // counts timeouts; the tenth in a row is fatal
   bool skip_finished_runs_frame() noexcept;  // a stopped frame before the first: an earlier run's
   int consecutive_timeouts_ = 0;
