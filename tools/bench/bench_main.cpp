@@ -68,6 +68,7 @@ void print_table(const nlohmann::json& j) {
   row("serviced_ratio_to_floor", "<= 1.5", "");
   row("tcp_process_p50_us", "", "us");
   row("lockstep_3proc_realtime_factor", ">= 100 and >= local/2", "x");
+  row("lockstep_3proc_whole_flight_realtime_factor", "", "x");
   row("lockstep_local_realtime_factor", "", "x");
   row("allocations_per_step", "= 0", "");
   row("rt_loop_p50_wakeup_us", "", "us");
@@ -91,8 +92,10 @@ void print_table(const nlohmann::json& j) {
   }
   if (j.contains("by_strategy")) {
     for (const auto& [name, v] : j["by_strategy"].items()) {
-      std::printf("  lockstep %-25s %9.1f x (3 processes)  %9.1f x (in-process)\n", name.c_str(),
-                  v["lockstep_3proc_realtime_factor"].get<double>(), v["lockstep_local_realtime_factor"].get<double>());
+      std::printf("  lockstep %-25s %9.1f x (3 processes; %.1f x whole flight)  %9.1f x (in-process)\n", name.c_str(),
+                  v["lockstep_3proc_realtime_factor"].get<double>(),
+                  v.value("lockstep_3proc_whole_flight_realtime_factor", 0.0),
+                  v["lockstep_local_realtime_factor"].get<double>());
     }
   }
 }

@@ -10,11 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "bench.hpp"
 #include "child_process.hpp"
 #include "in_process_run.hpp"
+#include "spacs/bridge/offset_log.hpp"
 #include "spacs/bridge/shm_segment.hpp"
 #include "spacs/control/reference.hpp"
 #include "spacs/control/scenario.hpp"
@@ -54,7 +56,28 @@ double windowed_rtf(const std::vector<std::pair<std::int64_t, double>>& samples,
   return rtf.empty() ? 0.0 : median(rtf);
 }
 
-double lockstep_3proc_rtf(const BenchConfig& c, const StrategyCase& k) {
+struct ThreeProcessFigures {
+  double windowed_rtf = 0;     // medians of windows after the warm-up, as the in-process figure
+  double whole_flight_rtf = 0;  // as the plant times it, first acknowledgement to last frame
+};
+
+// The loop's speed over windows of the recording itself: every batch carries
+// the frame it saw and the monotonic time it was applied at.
+double windowed_rtf_of_log(const std::string& path, double dt_s, double window_s) {
+  bridge::log::Reader reader(path);
+  std::vector<std::pair<std::int64_t, double>> samples;
+  std::uint32_t last_frame = 0;
+  while (std::optional<bridge::log::Record> r = reader.next()) {
+    const bridge::log::RecordInfo& info = r->info;
+    const bool batch = info.type == bridge::log::RecordType::kBatch || info.type == bridge::log::RecordType::kBatchDelta;
+    if (!batch || info.frame <= last_frame) continue;
+    last_frame = info.frame;
+    samples.emplace_back(info.time_ns, static_cast<double>(info.frame - 1) * dt_s);
+  }
+  return windowed_rtf(samples, window_s);
+}
+
+ThreeProcessFigures lockstep_3proc(const BenchConfig& c, const StrategyCase& k) {
   const std::string instance = "bench3-" + std::to_string(::getpid());
   const std::string scenario = control::scenario_file(k.scenario).string();
   const std::string prefix = c.work_dir + "/" + k.strategy;
@@ -83,7 +106,10 @@ double lockstep_3proc_rtf(const BenchConfig& c, const StrategyCase& k) {
   const std::string key = "; loop ";
   const std::size_t at = text.rfind(key);
   if (at == std::string::npos) throw std::runtime_error(prefix + "-plant.log: the plant did not report its loop speed");
-  return std::stod(text.substr(at + key.size()));
+  ThreeProcessFigures f;
+  f.whole_flight_rtf = std::stod(text.substr(at + key.size()));
+  f.windowed_rtf = windowed_rtf_of_log(prefix + ".sol", control::load_scenario(scenario).dt_s, c.quick ? 1.0 : 2.0);
+  return f;
 }
 
 struct LocalFigures {
@@ -182,10 +208,12 @@ void bench_loops(const BenchConfig& c, nlohmann::json& out) {
     // minutes: the two loops take turns, and each figure is the median of its
     // flights, so that the ratio between them compares like with like.
     const int flights = c.quick ? 1 : 3;
-    std::vector<double> three, local_rtf;
+    std::vector<double> three, three_whole, local_rtf;
     LocalFigures local;
     for (int f = 0; f < flights; ++f) {
-      three.push_back(lockstep_3proc_rtf(c, k));
+      const ThreeProcessFigures flight = lockstep_3proc(c, k);
+      three.push_back(flight.windowed_rtf);
+      three_whole.push_back(flight.whole_flight_rtf);
       const LocalFigures one = lockstep_local(c, k, f == 0);
       if (f == 0) local = one;
       local.allocations_per_step = std::max(local.allocations_per_step, one.allocations_per_step);
@@ -193,6 +221,7 @@ void bench_loops(const BenchConfig& c, nlohmann::json& out) {
     }
     local.rtf = median(local_rtf);
     by_strategy[k.strategy] = {{"lockstep_3proc_realtime_factor", median(three)},
+                               {"lockstep_3proc_whole_flight_realtime_factor", median(three_whole)},
                                {"lockstep_local_realtime_factor", local.rtf},
                                {"allocations_per_step", local.allocations_per_step}};
     controller_ns[k.strategy] = local.controller_step_ns;
@@ -203,6 +232,8 @@ void bench_loops(const BenchConfig& c, nlohmann::json& out) {
   out["allocations_per_step"] = allocations_worst;
   if (by_strategy.contains("symmetric-adaptive")) {
     out["lockstep_3proc_realtime_factor"] = by_strategy["symmetric-adaptive"]["lockstep_3proc_realtime_factor"];
+    out["lockstep_3proc_whole_flight_realtime_factor"] =
+        by_strategy["symmetric-adaptive"]["lockstep_3proc_whole_flight_realtime_factor"];
     out["lockstep_local_realtime_factor"] = by_strategy["symmetric-adaptive"]["lockstep_local_realtime_factor"];
   }
   out["plant_step_ns"] = {{"f16", plant_step_ns(c, "f16")}, {"su30mka", plant_step_ns(c, "su30mka")}};
