@@ -84,7 +84,11 @@ ThreeProcessFigures lockstep_3proc(const BenchConfig& c, const StrategyCase& k) 
   tools::ChildProcess bridge_process("spacs-bridge", c.bin_dir + "/spacs-bridge",
                                      {"--instance", instance, "--record", prefix + ".sol"}, prefix + "-bridge.log");
   auto attached = bridge::shm::attach_segment(instance, std::chrono::seconds(5));
-  if (!attached.mapping) throw std::runtime_error("spacs-bridge did not start");
+  if (!attached.mapping) {
+    // SIGTERM, so that it removes its segment (the destructor's SIGKILL would not).
+    bridge_process.stop(SIGTERM, std::chrono::seconds(5));
+    throw std::runtime_error("cannot attach to the spacs-bridge it started: " + attached.message);
+  }
   tools::ChildProcess plant("spacs-plant", c.bin_dir + "/spacs-plant",
                             {"--fsuipc", "shm://" + instance, "--mode", "lockstep", "--scenario", scenario},
                             prefix + "-plant.log");
