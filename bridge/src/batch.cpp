@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "copy_value.hpp"
 #include "spacs/offsets/raw_type.hpp"
 
 namespace spacs::bridge {
@@ -159,16 +160,7 @@ Status BatchWriter::add_write(std::uint32_t offset, std::uint32_t size, const vo
   store_le<std::uint32_t>(p, kWriteRecordId);
   store_le<std::uint32_t>(p + 4, offset);
   store_le<std::uint32_t>(p + 8, size);
-  std::byte* data = p + kWriteHeaderBytes;
-  // FSUIPC values are 1 to 8 bytes: fixed-size copies inline to one move each.
-  switch (size) {
-    case 0: break;
-    case 1: std::memcpy(data, src, 1); break;
-    case 2: std::memcpy(data, src, 2); break;
-    case 4: std::memcpy(data, src, 4); break;
-    case 8: std::memcpy(data, src, 8); break;
-    default: std::memcpy(data, src, size); break;
-  }
+  copy_value(p + kWriteHeaderBytes, static_cast<const std::byte*>(src), size);
   used_ += kWriteHeaderBytes + size;
   return Status::kOk;
 }

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstring>
 
+#include "copy_value.hpp"
 #include "spacs/bridge/prefetch.hpp"
 #include "spacs/offsets/catalog.hpp"
 #include "spacs/offsets/well_known.hpp"
@@ -38,18 +39,6 @@ struct IgnoredWriteMask {
     return false;
   }
 };
-
-// An FSUIPC value is 1 to 8 bytes: fixed-size copies compile to one move,
-// where a variable-size memcpy is a library call per value.
-inline void copy_value(std::byte* dst, const std::byte* src, std::uint32_t n) {
-  switch (n) {
-    case 1: std::memcpy(dst, src, 1); return;
-    case 2: std::memcpy(dst, src, 2); return;
-    case 4: std::memcpy(dst, src, 4); return;
-    case 8: std::memcpy(dst, src, 8); return;
-    default: std::memcpy(dst, src, n); return;
-  }
-}
 
 constexpr IgnoredWriteMask make_mask(ClientRole role) {
   IgnoredWriteMask mask{};
@@ -149,25 +138,16 @@ void prefetch_lines(std::span<const std::byte> batch, std::size_t records, const
     const auto offset = load_le<std::uint32_t>(p + 4);
     const auto size = load_le<std::uint32_t>(p + 8);
     const bool write = id == kWriteRecordId;
+    const auto fetch = [&](std::uint32_t address) {
+      write ? prefetch_for_write(space.at(address)) : prefetch_for_read(space.at(address));
+    };
     if (size != 0) {
       // First and last line: FSUIPC values are at most 8 bytes, so nearly
       // every record is one or two lines; longer ones stream after the first.
       const std::uint32_t first = offset / 64;
       const std::uint32_t last = (offset + size - 1) / 64;
-      if (first != previous_line) {
-        if (write) {
-          prefetch_for_write(space.at(offset));
-        } else {
-          prefetch_for_read(space.at(offset));
-        }
-      }
-      if (last != first) {
-        if (write) {
-          prefetch_for_write(space.at(offset + size - 1));
-        } else {
-          prefetch_for_read(space.at(offset + size - 1));
-        }
-      }
+      if (first != previous_line) fetch(offset);
+      if (last != first) fetch(offset + size - 1);
       previous_line = last;
     }
     pos += (write ? kWriteHeaderBytes : id == kReadRecordId ? kReadHeaderBytes : kRead64HeaderBytes) + size;

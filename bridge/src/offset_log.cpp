@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "copy_value.hpp"
 #include "spacs/bridge/batch.hpp"
 #include "spacs/bridge/crc32.hpp"
 #include "spacs/offsets/raw_type.hpp"
@@ -98,20 +99,6 @@ Writer::~Writer() {
     std::fclose(file_);
   }
 }
-
-namespace {
-// The data of one FSUIPC value is 1 to 8 bytes: fixed-size copies, inlined,
-// instead of a library call per value.
-inline void copy_value(std::byte* dst, const std::byte* src, std::size_t n) {
-  switch (n) {
-    case 1: std::memcpy(dst, src, 1); return;
-    case 2: std::memcpy(dst, src, 2); return;
-    case 4: std::memcpy(dst, src, 4); return;
-    case 8: std::memcpy(dst, src, 8); return;
-    default: std::memcpy(dst, src, n); return;
-  }
-}
-}  // namespace
 
 void Writer::append(RecordInfo info, std::span<const std::byte> payload) {
   if (info.type != RecordType::kBatch || info.status != Status::kOk) {
