@@ -82,16 +82,25 @@ void init_robust_mutex(pthread_mutex_t& mutex) {
 }
 
 // Maps every page of the segment into this process now, writable, rather
-// than one page fault at a time on the hot path (the recording ring alone is
-// 16 MiB: thousands of faults in the first seconds of a run).
+// than one page fault at a time on the hot path, and then reads every cache
+// line of it once. The second pass is measured, not derived: on the VM of
+// README "Benchmarks", with the pages mapped, the first access to each line
+// of a new segment was still slow, and the first ~1250 frames of a recorded
+// lockstep flight (the recording ring's first pass) ran at a third to half
+// speed; the recorder's first drains took 0.9 us a record against 0.12 after.
+// With every line read once by each process at attach, the slow start is
+// gone. It costs a few milliseconds per attach, off the hot path.
 void prefault(void* address, std::size_t bytes) {
-#if defined(MADV_POPULATE_WRITE)
-  if (::madvise(address, bytes, MADV_POPULATE_WRITE) == 0) return;
-#endif
-  // Older kernels: touch one byte per page (reads map shared tmpfs pages).
   volatile const std::byte* p = static_cast<const std::byte*>(address);
   std::byte sink{};
-  for (std::size_t i = 0; i < bytes; i += 4096) sink ^= p[i];
+#if defined(MADV_POPULATE_WRITE)
+  if (::madvise(address, bytes, MADV_POPULATE_WRITE) != 0)
+#endif
+  {
+    // Older kernels: touch one byte per page (reads map shared tmpfs pages).
+    for (std::size_t i = 0; i < bytes; i += 4096) sink ^= p[i];
+  }
+  for (std::size_t i = 0; i < bytes; i += 64) sink ^= p[i];
   (void)sink;
 }
 
