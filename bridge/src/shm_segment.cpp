@@ -91,17 +91,22 @@ void init_robust_mutex(pthread_mutex_t& mutex) {
 // With every line read once by each process at attach, the slow start is
 // gone. It costs a few milliseconds per attach, off the hot path.
 void prefault(void* address, std::size_t bytes) {
-  volatile const std::byte* p = static_cast<const std::byte*>(address);
-  std::byte sink{};
+  // Relaxed atomic loads: other threads of this process may be writing the
+  // segment already (a second connection attaching), and these reads only
+  // need to happen, not to see anything in particular.
+  const auto* words = static_cast<const std::uint64_t*>(address);
+  std::uint64_t sink = 0;
+  const auto touch_every = [&](std::size_t stride) {
+    for (std::size_t i = 0; i < bytes; i += stride) sink ^= __atomic_load_n(words + i / 8, __ATOMIC_RELAXED);
+  };
 #if defined(MADV_POPULATE_WRITE)
   if (::madvise(address, bytes, MADV_POPULATE_WRITE) != 0)
 #endif
   {
-    // Older kernels: touch one byte per page (reads map shared tmpfs pages).
-    for (std::size_t i = 0; i < bytes; i += 4096) sink ^= p[i];
+    touch_every(4096);  // older kernels: one read per page maps shared tmpfs pages
   }
-  for (std::size_t i = 0; i < bytes; i += 64) sink ^= p[i];
-  (void)sink;
+  touch_every(64);
+  asm volatile("" : : "r"(sink));  // keep the loads
 }
 
 // The dead holder's half batch, undone from the journal it was writing.
