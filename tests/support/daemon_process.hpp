@@ -3,6 +3,7 @@
 
 #include <signal.h>
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,10 +21,32 @@
 
 namespace spacs::testing {
 
+namespace detail {
+// The instances this test process named. Their segments are removed when it
+// exits: the tests that kill a bridge with SIGKILL (on purpose) left its
+// segment behind, some 25 of ~9 MB in /dev/shm, which is memory, per fast-tier
+// run. Only the process that named them removes them (forked children leave
+// by _exit, and are checked against the pid besides).
+inline std::vector<std::string>& named_instances() {
+  static std::vector<std::string> names;
+  static const pid_t owner = ::getpid();
+  static const bool registered = std::atexit([] {
+                                   if (::getpid() != owner) return;
+                                   for (const std::string& n : named_instances()) {
+                                     ::shm_unlink(("/" + bridge::shm::segment_name(n)).c_str());
+                                   }
+                                 }) == 0;
+  (void)registered;
+  return names;
+}
+}  // namespace detail
+
 // A unique instance name per test, so that parallel ctest runs never meet.
 inline std::string unique_instance(const std::string& stem) {
-  return stem + "-" + std::to_string(::getpid()) + "-" +
-         std::to_string(std::chrono::steady_clock::now().time_since_epoch().count() % 1000000);
+  std::string name = stem + "-" + std::to_string(::getpid()) + "-" +
+                     std::to_string(std::chrono::steady_clock::now().time_since_epoch().count() % 1000000);
+  detail::named_instances().push_back(name);
+  return name;
 }
 
 class DaemonProcess {
