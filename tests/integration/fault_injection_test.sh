@@ -41,6 +41,8 @@ for round in $(seq 1 "$rounds"); do
   [ "$rc" -eq 3 ] || fail "spacs run exited $rc, wanted 3"
   [ "$elapsed_ms" -lt 10000 ] || fail "spacs run took ${elapsed_ms} ms to end"
   grep -q "$victim killed by signal 9" "$dir/spacs.err" || fail "spacs run did not name $victim"
+  # Whoever died, the run's segment goes with the run (a killed bridge cannot remove it itself).
+  [ ! -e "/dev/shm/spacs-run-$spacs_pid" ] || fail "spacs run left /dev/shm/spacs-run-$spacs_pid behind"
   info_rc=0; info=$("$spacs" log info "$dir/offsets.sol" 2>&1) || info_rc=$?
   if ! grep -Eq "complete|unfinished|truncated: .* whole records" <<<"$info"; then fail "offsets.sol: $info"; fi
   [ "$info_rc" -eq 0 ] || grep -q truncated <<<"$info" || fail "log info exit $info_rc: $info"

@@ -219,6 +219,9 @@ int run_processes(Session& s) {
     spdlog::error("spacs-bridge {} while closing the offset log", ChildProcess::describe(bridge_status));
     outcome = kPeerDied;
   }
+  // A bridge that did not stop by itself (killed, crashed) left its segment,
+  // 9 MB of memory in /dev/shm under a name no later run uses: remove it.
+  if (bridge_status != 0) bridge::shm::retire_segment(*attached.mapping);
   return finish_run(s, outcome);
 }
 
