@@ -57,10 +57,11 @@ double round_to_integer(double x) {
   // Adding and subtracting 1.5 * 2^52 leaves a number whose last place is 1,
   // so the addition rounds to an integer in the current (round-to-nearest-
   // even) mode, exactly as nearbyint does. Valid for |x| < 2^51; beyond, the
-  // library (64-bit raw values such as latitude). NaN goes there too.
+  // library (64-bit raw values such as latitude). NaN goes there too. The sum
+  // loses the sign of a zero result (-0.4 gives +0): copysign restores it.
   constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
   if (!(std::abs(x) < 2251799813685248.0)) return std::nearbyint(x);  // 2^51
-  return (x + kMagic) - kMagic;
+  return std::copysign((x + kMagic) - kMagic, x);
 }
 
 double load_raw(const OffsetEntry& e, const std::byte* raw) {

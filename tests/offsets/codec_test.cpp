@@ -200,7 +200,7 @@ TEST(CodecTest, RoundToIntegerIsNearbyintBitForBit) {
     const double want = std::nearbyint(x);
     const double got = round_to_integer(x);
     if (std::isnan(want)) return std::isnan(got);
-    return std::memcmp(&want, &got, sizeof want) == 0 || (want == 0.0 && got == 0.0);
+    return std::memcmp(&want, &got, sizeof want) == 0;  // the sign of a zero too
   };
   for (double k = -2000.0; k <= 2000.0; k += 1.0) {
     for (double x : {k, k + 0.5, k - 0.5, std::nextafter(k + 0.5, 0.0), std::nextafter(k + 0.5, 1e9), k + 0.25}) {
@@ -217,7 +217,7 @@ TEST(CodecTest, RoundToIntegerIsNearbyintBitForBit) {
     const double x = std::ldexp(mantissa, exponent) * ((state & 1u) != 0 ? -1.0 : 1.0);
     ASSERT_TRUE(same(x)) << std::hexfloat << x;
   }
-  for (double x : {0.0, -0.0, 2251799813685247.5, 2251799813685248.0, 4503599627370495.5, 4503599627370497.0,
+  for (double x : {0.0, -0.0, -0.4, -0.5, 0.5, -1e-300, 2251799813685247.5, 2251799813685248.0, 4503599627370495.5, 4503599627370497.0,
                    -2251799813685247.5, 1e300, -1e300, HUGE_VAL, -HUGE_VAL, std::nan("")}) {
     ASSERT_TRUE(same(x)) << std::hexfloat << x;
   }
