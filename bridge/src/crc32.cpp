@@ -64,8 +64,7 @@ SPACS_CLMUL_TARGET inline __m128i fold(__m128i x, __m128i k, __m128i next) {
   return _mm_xor_si128(_mm_xor_si128(_mm_clmulepi64_si128(x, k, 0x11), _mm_clmulepi64_si128(x, k, 0x00)), next);
 }
 
-SPACS_CLMUL_TARGET std::uint32_t fold_clmul(const std::byte* p, std::size_t n,
-                                                                  std::uint32_t state) noexcept {
+SPACS_CLMUL_TARGET std::uint32_t fold_clmul(const std::byte* p, std::size_t n, std::uint32_t state) noexcept {
   alignas(16) static constexpr std::uint64_t k1k2[] = {0x0154442bd4, 0x01c6e41596};
   alignas(16) static constexpr std::uint64_t k3k4[] = {0x01751997d0, 0x00ccaa009e};
   alignas(16) static constexpr std::uint64_t k5k0[] = {0x0163cd6124, 0x0000000000};
@@ -109,7 +108,13 @@ SPACS_CLMUL_TARGET std::uint32_t fold_clmul(const std::byte* p, std::size_t n,
   return static_cast<std::uint32_t>(_mm_extract_epi32(x1, 1));
 }
 
-const bool kHaveClmul = __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("sse4.1");
+// Set during static initialisation, perhaps before libgcc's own CPU probe
+// has run: ask for the probe first (GCC's documented rule for early callers).
+// A CRC taken even earlier sees false and uses the tables: same result.
+const bool kHaveClmul = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("sse4.1");
+}();
 #endif
 
 }  // namespace
